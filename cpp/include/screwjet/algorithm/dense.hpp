@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Expansion of a compact derivative block into the dense symmetric tensor (6, n, n, ..., n).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+
+#include "screwjet/core/errors.hpp"
+#include "screwjet/core/multiset.hpp"
+#include "screwjet/model/data.hpp"
+
+namespace screwjet {
+
+/// \brief Number of scalars of the dense order-v tensor of n joints, 6 n^(v+1), saturating at
+/// SIZE_MAX (so a size check never overflows).
+inline std::size_t denseScalarCount(int n, int v) {
+  long double count = 6;
+  for (int k = 0; k <= v; ++k) count *= n;
+  const long double cap = (long double)std::numeric_limits<std::size_t>::max();
+  return count >= cap ? std::numeric_limits<std::size_t>::max() : std::size_t(count);
+}
+
+/// \brief Writes the dense tensor D of shape (6, n, n, ..., n) (v trailing n-axes, C order)
+/// with D[k, i, a_1..a_v] = component k of d^v X_i / dq_a1..dq_av, from a compact order-v
+/// block of `active` joints in `frame`: every permutation of each sorted multi-index receives
+/// the entry, everything outside the pattern is zero.
+/// \param[out] out  6 n^(v+1) scalars.
+/// \note no heap allocation.
+template <typename S>
+void writeDense(const Matrix6X<S>& block, Frame frame, int active, int n, int v, S* out) {
+  const std::size_t total = denseScalarCount(n, v);
+  std::fill(out, out + total, S(0));
+  std::array<std::size_t, kMaxOrder + 2> stride{};  // stride[0]: component, [1]: i, [2..]: a
+  stride[std::size_t(v) + 1] = 1;
+  for (int k = v; k >= 0; --k) stride[std::size_t(k)] = stride[std::size_t(k) + 1] * std::size_t(n);
+  internal::forEachEntry(frame, active, v, [&](int i, const int* b, std::int64_t c) {
+    std::array<int, kMaxOrder> perm{};
+    std::copy(b, b + v, perm.begin());
+    const auto col = block.col(c);
+    do {
+      std::size_t offset = std::size_t(i) * stride[1];
+      for (int k = 0; k < v; ++k) offset += std::size_t(perm[std::size_t(k)]) * stride[std::size_t(k) + 2];
+      for (int comp = 0; comp < 6; ++comp) out[std::size_t(comp) * stride[0] + offset] = col(comp);
+    } while (std::next_permutation(perm.begin(), perm.begin() + v));
+  });
+}
+
+/// \brief Dense order-`order` tensor of data (after computeScrewDerivatives), checked against
+/// a byte limit first. \throws std::invalid_argument if it would exceed memory_limit.
+/// \note allocates the returned vector.
+template <typename S>
+std::vector<S> denseScrewDerivative(const DataTpl<S>& data,
+                                    int order,
+                                    std::size_t memory_limit = kDefaultMemoryLimit) {
+  if (order < 1 || order > data.max_order) {
+    internal::fail("order must be in 1..", data.max_order, " for this Data; got ", order);
+  }
+  const std::size_t count = denseScalarCount(data.num_joints, order);
+  const long double bytes = (long double)count * sizeof(S);
+  if (bytes > (long double)memory_limit) {
+    internal::fail("the dense order-", order, " tensor for ", data.num_joints, " joints needs ",
+                   bytes, " bytes, over the limit of ", memory_limit,
+                   " bytes; use the compact values/index form or raise the limit");
+  }
+  std::vector<S> out(count);
+  writeDense(data.derivatives[std::size_t(order)], data.frame, data.active_joints,
+             data.num_joints, order, out.data());
+  return out;
+}
+
+}  // namespace screwjet

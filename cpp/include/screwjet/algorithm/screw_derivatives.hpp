@@ -1,0 +1,243 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Partial derivatives of any order of the joint screws, by templated recursion on the order.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "screwjet/algorithm/kinematics.hpp"
+#include "screwjet/core/dispatch.hpp"
+#include "screwjet/core/multiset.hpp"
+#include "screwjet/core/se3.hpp"
+#include "screwjet/model/chain.hpp"
+#include "screwjet/model/data.hpp"
+
+namespace screwjet {
+
+namespace internal {
+
+// Spatial step: D_v(i; b_1, b_2..b_v) = [S_b1, D_{v-1}(i; b_2..b_v)] (MATH.md §4).
+template <typename S>
+void spatialStep(const OrderLayout& L,
+                 const Matrix6X<S>& screws,
+                 const Matrix6X<S>& previous,
+                 Matrix6X<S>& block) {
+  const std::int32_t* parent = L.parent.data();
+  const std::int32_t* joint = L.joint.data();
+  for (std::int64_t c = 0; c < L.size; ++c) {
+    block.col(c) = lieBracket(screws.col(joint[c]), previous.col(parent[c]));
+  }
+}
+
+// Body step: D_v(i; b_1..b_{v-1}, b_v) = [D_{v-1}(i; b_1..b_{v-1}), J_bv] (MATH.md §4).
+template <typename S>
+void bodyStep(const OrderLayout& L,
+              const Matrix6X<S>& screws,
+              const Matrix6X<S>& previous,
+              Matrix6X<S>& block) {
+  const std::int32_t* parent = L.parent.data();
+  const std::int32_t* joint = L.joint.data();
+  for (std::int64_t c = 0; c < L.size; ++c) {
+    block.col(c) = lieBracket(previous.col(parent[c]), screws.col(joint[c]));
+  }
+}
+
+// Derivatives of the target origin p: d_c p = hat(S_c1) ... hat(S_cm) (p; 1) for sorted c
+// (MATH.md §5), i.e. P(c) = w_c1 x P(c_2..c_m) and P(c) = w_c x p + v_c for one index.
+template <int Order, typename S>
+void pointStep(DataTpl<S>& d) {
+  const BinomialTable& C = d.binomials;
+  const Matrix6X<S>& Sp = d.spatial_screws;
+  const Matrix3X<S>& previous = d.point_derivatives[Order - 1];
+  Matrix3X<S>& out = d.point_derivatives[Order];
+  std::array<int, Order> c{};
+  std::int64_t col = 0;
+  do {
+    const auto w = Sp.col(c[0]).template head<3>();
+    if constexpr (Order == 1) {
+      out.col(col) = w.cross(d.target.p) + Sp.col(c[0]).template tail<3>();
+    } else {
+      out.col(col) = w.cross(previous.col(colexRank(c.data() + 1, Order - 1, 0, C)));
+    }
+    ++col;
+  } while (nextColex(c.data(), Order, 0, d.active_joints - 1));
+}
+
+// Hybrid entry (i; a): H_i = (w_i, v_i + w_i x p), so by Leibniz over the positions of a,
+// d_a H_i = (d_a w_i, d_a v_i + sum_{g subset of a} d_{a-g} w_i x d_g p) (MATH.md §4).
+// Sub-multisets g are enumerated with multiplicity C(count, chosen); indices >= i must lie in
+// g, because d_r S_i = 0 unless max(r) < i.
+template <int Order, typename S>
+void hybridStep(DataTpl<S>& d) {
+  constexpr int v = Order;
+  const BinomialTable& C = d.binomials;
+  const int na = d.active_joints;
+  Matrix6X<S>& out = d.derivatives[v];
+  std::array<int, v> a{}, u{}, count{}, chosen{}, rest{}, part{};
+  std::int64_t col = 0;
+  for (int i = 0; i < na; ++i) {
+    const auto w_i = d.spatial_screws.col(i).template head<3>();
+    a.fill(0);
+    do {
+      int K = 0;
+      for (int k = 0; k < v; ++k) {
+        if (K > 0 && u[K - 1] == a[k]) {
+          ++count[K - 1];
+        } else {
+          u[K] = a[k];
+          count[K] = 1;
+          ++K;
+        }
+      }
+      Vector3<S> ang = Vector3<S>::Zero();
+      Vector3<S> lin = Vector3<S>::Zero();
+      if (a[v - 1] < i) {
+        const auto D = d.spatial_derivatives[v].col(C(i + v - 1, v + 1) + colexRank(a.data(), v, 0, C));
+        ang = D.template head<3>();
+        lin = D.template tail<3>();
+      }
+      for (int k = 0; k < K; ++k) chosen[k] = u[k] >= i ? count[k] : 0;
+      while (true) {
+        int nr = 0, ng = 0;
+        S coef = S(1);
+        for (int k = 0; k < K; ++k) {
+          for (int t = chosen[k]; t < count[k]; ++t) rest[nr++] = u[k];
+          for (int t = 0; t < chosen[k]; ++t) part[ng++] = u[k];
+          coef *= S(C(count[k], chosen[k]));
+        }
+        const Vector3<S> w_rest =
+            nr == 0 ? Vector3<S>(w_i)
+                    : Vector3<S>(d.spatial_derivatives[nr]
+                                     .col(C(i + nr - 1, nr + 1) + colexRank(rest.data(), nr, 0, C))
+                                     .template head<3>());
+        const auto p_part = d.point_derivatives[ng].col(ng == 0 ? 0 : colexRank(part.data(), ng, 0, C));
+        lin += coef * w_rest.cross(p_part);
+        int k = 0;
+        for (; k < K; ++k) {
+          if (u[k] >= i) continue;
+          if (chosen[k] < count[k]) {
+            ++chosen[k];
+            break;
+          }
+          chosen[k] = 0;
+        }
+        if (k == K) break;
+      }
+      out.col(col) << ang, lin;
+      ++col;
+    } while (nextColex(a.data(), v, 0, na - 1));
+  }
+}
+
+// Orders are cumulative: order v needs order v - 1, one bracket per entry.
+template <int Order, typename S>
+void derivativesUpTo(DataTpl<S>& d) {
+  static_assert(Order >= 1 && Order <= kMaxOrder, "Order outside 1..SCREWJET_MAX_ORDER");
+  if constexpr (Order > 1) derivativesUpTo<Order - 1>(d);
+  const OrderLayout& L = d.layouts[Order];
+  switch (d.frame) {
+    case Frame::Spatial:
+      spatialStep(L, d.spatial_screws, Order == 1 ? d.spatial_screws : d.derivatives[Order - 1],
+                  d.derivatives[Order]);
+      break;
+    case Frame::Body:
+      bodyStep(L, d.screws, Order == 1 ? d.screws : d.derivatives[Order - 1], d.derivatives[Order]);
+      break;
+    case Frame::Hybrid:
+      if constexpr (Order == 1) d.point_derivatives[0].col(0) = d.target.p;
+      spatialStep(L, d.spatial_screws,
+                  Order == 1 ? d.spatial_screws : d.spatial_derivatives[Order - 1],
+                  d.spatial_derivatives[Order]);
+      pointStep<Order>(d);
+      hybridStep<Order>(d);
+      break;
+  }
+}
+
+}  // namespace internal
+
+/// \brief Fills data.derivatives[1..Order] with the distinct nonzero partial derivatives of the
+/// joint screws in data.frame, and data.screws / data.poses on the way.
+///
+/// Spatial: d^v S_i / dq_b1..dq_bv = [S_b1, [S_b2, ... [S_bv, S_i]]] for b_v < i, else 0.
+/// Body:    d^v J_i / dq_b1..dq_bv = [[[J_i, J_b1], J_b2], ... J_bv] for b_1 > i, else 0.
+/// Hybrid:  the Leibniz rule over H_i = S_i + N(p) S_i (MATH.md §4).
+/// Column c of derivatives[v] is the entry (i; b_1..b_v) listed by derivativeIndex().
+/// \tparam Order  highest order, 1..kMaxOrder; at most data.max_order.
+/// \throws std::invalid_argument for a q of the wrong size or not finite, or Order too high.
+/// \note no heap allocation: each entry costs one Lie bracket (spatial, body).
+template <int Order, typename S, typename Derived>
+void computeScrewDerivatives(const ChainTpl<S>& chain,
+                             DataTpl<S>& data,
+                             const Eigen::MatrixBase<Derived>& q) {
+  static_assert(Order >= 1 && Order <= kMaxOrder, "Order outside 1..SCREWJET_MAX_ORDER");
+  internal::checkData(chain, data);
+  internal::checkConfiguration(chain, q);
+  if (Order > data.max_order) {
+    internal::fail("order ", Order, " exceeds the max_order ", data.max_order,
+                   " this Data was built for");
+  }
+  internal::jointScrewsKernel<S>(chain, data, q);
+  internal::derivativesUpTo<Order>(data);
+}
+
+/// \brief Runtime-order form of computeScrewDerivatives<Order>: dispatches to the
+/// compile-time instantiation. \throws std::invalid_argument for order outside 1..kMaxOrder.
+template <typename S, typename Derived>
+void computeScrewDerivatives(const ChainTpl<S>& chain,
+                             DataTpl<S>& data,
+                             const Eigen::MatrixBase<Derived>& q,
+                             int order) {
+  internal::withOrder(order, [&](auto k) {
+    computeScrewDerivatives<decltype(k)::value>(chain, data, q);
+  });
+}
+
+/// The index table of an order-v block: row c is (i, b_1, ..., b_v), 0-based, b sorted.
+using DerivativeIndex = Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// \brief Rows (i, b_1..b_v) of the canonical order of the order-v entries for n (active)
+/// joints in a frame. \note allocates.
+inline DerivativeIndex derivativeIndex(Frame frame, int n, int v) {
+  if (v < 1 || v > kMaxOrder) internal::fail("order must be in 1..", kMaxOrder, "; got ", v);
+  DerivativeIndex index(internal::entryCount(n, v, frame), v + 1);
+  internal::forEachEntry(frame, n, v, [&](int i, const int* b, std::int64_t c) {
+    index(c, 0) = i;
+    for (int k = 0; k < v; ++k) index(c, k + 1) = b[k];
+  });
+  return index;
+}
+
+/// An owning set of order-v derivatives: values (6 x m) and their index rows (m x (v + 1)).
+template <typename S>
+struct ScrewDerivativesTpl {
+  Matrix6X<S> values;
+  DerivativeIndex index;
+  int order = 0;
+  int dof = 0;
+  Frame frame = Frame::Spatial;
+};
+
+/// \brief The distinct nonzero order-v derivatives of the joint screws at q.
+/// \note allocates (a Data and the returned matrices).
+template <typename S, typename Derived>
+ScrewDerivativesTpl<S> screwDerivatives(const ChainTpl<S>& chain,
+                                        const Eigen::MatrixBase<Derived>& q,
+                                        int order,
+                                        Frame frame = Frame::Spatial,
+                                        int body = -1) {
+  if (order < 1 || order > kMaxOrder) {
+    internal::fail("order must be an integer in 1..", kMaxOrder, "; got ", order);
+  }
+  DataTpl<S> data(chain, order, frame, body);
+  computeScrewDerivatives(chain, data, q, order);
+  ScrewDerivativesTpl<S> out;
+  out.values = std::move(data.derivatives[std::size_t(order)]);
+  out.index = derivativeIndex(frame, data.active_joints, order);
+  out.order = order;
+  out.dof = chain.dof();
+  out.frame = frame;
+  return out;
+}
+
+}  // namespace screwjet

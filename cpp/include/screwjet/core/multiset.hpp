@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Combinatorics of derivative multi-indices: counts, colex ranks, enumeration, parent tables.
+//
+// An order-v derivative of joint screw i is indexed by a sorted multiset b_1 <= ... <= b_v of
+// joint indices (MATH.md §4). Entries are stored in a canonical order: i ascending, then the
+// colexicographic order of b (compare the largest index first). Colex order makes the
+// multisets drawn from {0..i-1} a prefix, so spatial ranks need no table.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "screwjet/config.hpp"
+#include "screwjet/core/errors.hpp"
+#include "screwjet/core/types.hpp"
+
+namespace screwjet::internal {
+
+/// C(a, b), saturating at INT64_MAX instead of overflowing (sizes are checked against it).
+inline std::int64_t binomial(std::int64_t a, std::int64_t b) {
+  if (b < 0 || a < b) return 0;
+  if (b > a - b) b = a - b;
+  unsigned __int128 r = 1;
+  constexpr auto kMax = static_cast<unsigned __int128>(std::numeric_limits<std::int64_t>::max());
+  for (std::int64_t k = 1; k <= b; ++k) {
+    r = r * static_cast<unsigned __int128>(a - b + k) / static_cast<unsigned __int128>(k);
+    if (r > kMax) return std::numeric_limits<std::int64_t>::max();
+  }
+  return static_cast<std::int64_t>(r);
+}
+
+/// Number of sorted multisets of size v drawn from k values: C(k + v - 1, v).
+inline std::int64_t multisetCount(std::int64_t k, int v) {
+  if (v == 0) return 1;
+  if (k <= 0) return 0;
+  return binomial(k + v - 1, v);
+}
+
+/// Number of distinct, structurally nonzero order-v entries for n joints in a frame.
+/// Spatial and body: C(n + v - 1, v + 1) (MATH.md §4); hybrid: n C(n + v - 1, v), since every
+/// column has entries for all multisets. Order 0 is the n joint screws themselves.
+inline std::int64_t entryCount(std::int64_t n, int v, Frame frame) {
+  if (v == 0) return n;
+  if (frame == Frame::Hybrid) {
+    const std::int64_t per_column = multisetCount(n, v);
+    if (per_column > std::numeric_limits<std::int64_t>::max() / (n > 0 ? n : 1)) {
+      return std::numeric_limits<std::int64_t>::max();
+    }
+    return n * per_column;
+  }
+  return binomial(n + v - 1, v + 1);
+}
+
+/// Table of C(a, b) for 0 <= a < rows, 0 <= b <= cols, for O(1) ranks in the kernels.
+class BinomialTable {
+ public:
+  BinomialTable() = default;
+  BinomialTable(int rows, int cols) : cols_(cols + 1), table_(std::size_t(rows) * (cols + 1)) {
+    for (int a = 0; a < rows; ++a)
+      for (int b = 0; b <= cols; ++b) table_[std::size_t(a) * cols_ + b] = binomial(a, b);
+  }
+  std::int64_t operator()(int a, int b) const { return table_[std::size_t(a) * cols_ + b]; }
+
+ private:
+  int cols_ = 0;
+  std::vector<std::int64_t> table_;
+};
+
+/// Colex rank of the sorted multiset b[0..v) of values >= lo among all such multisets:
+/// sum_k C(b_k - lo + k, k + 1) (the combinatorial number system on b_k + k).
+inline std::int64_t colexRank(const int* b, int v, int lo, const BinomialTable& C) {
+  std::int64_t r = 0;
+  for (int k = 0; k < v; ++k) r += C(b[k] - lo + k, k + 1);
+  return r;
+}
+
+/// Steps b[0..v) to the next sorted multiset with values in [lo, hi] in colex order.
+/// Returns false after the last one.
+inline bool nextColex(int* b, int v, int lo, int hi) {
+  for (int k = 0; k < v; ++k) {
+    const int limit = (k + 1 < v) ? b[k + 1] : hi;
+    if (b[k] < limit) {
+      ++b[k];
+      for (int j = 0; j < k; ++j) b[j] = lo;
+      return true;
+    }
+  }
+  return false;
+}
+
+/// The range of joint values the multisets of column i are drawn from, in a frame:
+/// spatial [0, i - 1] (b_v < i), body [i + 1, n - 1] (b_1 > i), hybrid [0, n - 1].
+inline void columnRange(Frame frame, int n, int i, int& lo, int& hi) {
+  switch (frame) {
+    case Frame::Spatial:
+      lo = 0;
+      hi = i - 1;
+      return;
+    case Frame::Body:
+      lo = i + 1;
+      hi = n - 1;
+      return;
+    case Frame::Hybrid:
+      lo = 0;
+      hi = n - 1;
+      return;
+  }
+}
+
+/// Calls f(i, b, column) for every order-v entry (v >= 1) in canonical order.
+template <typename F>
+void forEachEntry(Frame frame, int n, int v, F&& f) {
+  SCREWJET_ASSERT(v >= 1 && v <= kMaxOrder);
+  std::array<int, kMaxOrder> b{};  // no heap: forEachEntry also serves the dense export
+  std::int64_t column = 0;
+  for (int i = 0; i < n; ++i) {
+    int lo = 0, hi = 0;
+    columnRange(frame, n, i, lo, hi);
+    if (hi < lo) continue;
+    for (int k = 0; k < v; ++k) b[std::size_t(k)] = lo;
+    do {
+      f(i, b.data(), column++);
+    } while (nextColex(b.data(), v, lo, hi));
+  }
+}
+
+/// Per-order recursion tables (MATH.md §4 "Recursion on the order"): column c of order v is
+/// one bracket of column parent[c] of order v - 1 (order 0: the joint screw) with the screw
+/// of joint joint[c]. Spatial peels the smallest index (outermost bracket), body the largest.
+struct OrderLayout {
+  int order = 0;
+  std::int64_t size = 0;
+  std::vector<std::int32_t> parent;
+  std::vector<std::int32_t> joint;
+};
+
+/// Offsets of the first column of each joint i in the order-v block, for i = 0..n.
+inline std::vector<std::int64_t> columnOffsets(Frame frame, int n, int v) {
+  std::vector<std::int64_t> off(std::size_t(n) + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    int lo = 0, hi = 0;
+    columnRange(frame, n, i, lo, hi);
+    off[std::size_t(i) + 1] = off[std::size_t(i)] + (v == 0 ? 1 : multisetCount(hi - lo + 1, v));
+  }
+  return off;
+}
+
+/// Builds the parent/joint tables of order v >= 1 for the spatial or body frame.
+inline OrderLayout buildLayout(Frame frame, int n, int v, const BinomialTable& C) {
+  SCREWJET_ASSERT(frame != Frame::Hybrid && v >= 1);
+  OrderLayout L;
+  L.order = v;
+  L.size = entryCount(n, v, frame);
+  L.parent.resize(std::size_t(L.size));
+  L.joint.resize(std::size_t(L.size));
+  const std::vector<std::int64_t> prev = columnOffsets(frame, n, v - 1);
+  forEachEntry(frame, n, v, [&](int i, const int* b, std::int64_t c) {
+    std::int64_t parent = 0;
+    if (frame == Frame::Spatial) {
+      L.joint[std::size_t(c)] = b[0];
+      parent = (v == 1) ? i : prev[std::size_t(i)] + colexRank(b + 1, v - 1, 0, C);
+    } else {
+      L.joint[std::size_t(c)] = b[v - 1];
+      parent = (v == 1) ? i : prev[std::size_t(i)] + colexRank(b, v - 1, i + 1, C);
+    }
+    L.parent[std::size_t(c)] = static_cast<std::int32_t>(parent);
+  });
+  return L;
+}
+
+}  // namespace screwjet::internal

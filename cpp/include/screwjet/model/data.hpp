@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// DataTpl: the preallocated workspace of one (chain, frame, target body, max order).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "screwjet/config.hpp"
+#include "screwjet/core/errors.hpp"
+#include "screwjet/core/multiset.hpp"
+#include "screwjet/core/se3.hpp"
+#include "screwjet/model/chain.hpp"
+
+namespace screwjet {
+
+/// Default cap on any allocation that grows like n^order (workspaces, dense tensors): 1 GiB.
+inline constexpr std::size_t kDefaultMemoryLimit = std::size_t(1) << 30;
+
+/// \brief Workspace for the compute* functions of one chain, one frame, one target body and
+/// derivative orders up to max_order. Every buffer is sized here; compute* never allocates.
+///
+/// The target body is the tip (body = -1) or body r (0 <= r < n): its frame is the body
+/// frame of the `body` frame, its origin the point of the `hybrid` frame, and only joints
+/// 0..r move it (`active_joints` = r + 1; columns beyond are zero).
+/// One Data must not be used by two threads at once; build one per thread.
+template <typename Scalar_>
+struct DataTpl {
+  using Scalar = Scalar_;
+  using SE3 = SE3Tpl<Scalar>;
+
+  int num_joints = 0;
+  int active_joints = 0;
+  int max_order = 0;
+  int body = -1;
+  Frame frame = Frame::Spatial;
+
+  std::vector<SE3> poses;           ///< C_r(q), pose of body r (n entries)
+  SE3 target;                       ///< pose of the target frame (tip or body r)
+  Matrix6X<Scalar> spatial_screws;  ///< S_i(q), 6 x n (MATH.md §3)
+  Matrix6X<Scalar> screws;          ///< joint screws in `frame`, 6 x n
+  /// derivatives[v], v = 1..max_order: 6 x entryCount(active_joints, v, frame), one column
+  /// per distinct nonzero entry in canonical order (multiset.hpp). derivatives[0] is unused.
+  std::vector<Matrix6X<Scalar>> derivatives;
+  /// Hybrid only: the spatial derivative blocks and the derivatives of the target origin p,
+  /// point_derivatives[m] = 3 x C(active + m - 1, m) (point_derivatives[0] = p).
+  std::vector<Matrix6X<Scalar>> spatial_derivatives;
+  std::vector<Matrix3X<Scalar>> point_derivatives;
+  /// Recursion tables per order (spatial tables for the hybrid frame).
+  std::vector<internal::OrderLayout> layouts;
+  internal::BinomialTable binomials;
+
+  /// \brief Bytes the workspace of these parameters would take (an estimate made before any
+  /// allocation; saturates at SIZE_MAX).
+  static std::size_t estimateBytes(int active_joints, int max_order, Frame frame) {
+    long double bytes = 0;
+    for (int v = 1; v <= max_order; ++v) {
+      const long double m = (long double)internal::entryCount(active_joints, v, frame);
+      bytes += m * (6 * sizeof(Scalar));
+      if (frame == Frame::Hybrid) {
+        const long double ms = (long double)internal::entryCount(active_joints, v, Frame::Spatial);
+        bytes += ms * (6 * sizeof(Scalar) + 8);
+        bytes += (long double)internal::multisetCount(active_joints, v) * 3 * sizeof(Scalar);
+      } else {
+        bytes += m * 8;  // parent and joint tables
+      }
+    }
+    const long double cap = (long double)std::numeric_limits<std::size_t>::max();
+    return bytes >= cap ? std::numeric_limits<std::size_t>::max() : std::size_t(bytes);
+  }
+
+  /// \param[in] chain         the chain this workspace serves
+  /// \param[in] max_order     highest derivative order, 0..kMaxOrder (0: joint screws only)
+  /// \param[in] frame         spatial, body or hybrid
+  /// \param[in] body          target body: -1 for the tip, or 0..n-1
+  /// \param[in] memory_limit  refuse (std::invalid_argument) a workspace larger than this
+  /// \note allocates; the only place the derivative machinery does.
+  explicit DataTpl(const ChainTpl<Scalar>& chain,
+                   int max_order_ = 1,
+                   Frame frame_ = Frame::Spatial,
+                   int body_ = -1,
+                   std::size_t memory_limit = kDefaultMemoryLimit)
+      : num_joints(chain.dof()), max_order(max_order_), body(body_), frame(frame_) {
+    if (max_order < 0 || max_order > kMaxOrder) {
+      internal::fail("order must be an integer in 1..", kMaxOrder, " (SCREWJET_MAX_ORDER); got ",
+                     max_order);
+    }
+    if (body < -1 || body >= num_joints) {
+      internal::fail("body must be -1 (the tip) or a body index in 0..", num_joints - 1,
+                     "; got ", body);
+    }
+    active_joints = body < 0 ? num_joints : body + 1;
+    const std::size_t bytes = estimateBytes(active_joints, max_order, frame);
+    if (bytes > memory_limit) {
+      internal::fail("the order-", max_order, " ", frameName(frame), " workspace for ",
+                     active_joints, " joints needs ", bytes, " bytes, over the memory limit of ",
+                     memory_limit, " bytes; lower the order or raise the limit");
+    }
+    const int n = num_joints;
+    poses.resize(std::size_t(n));
+    spatial_screws.setZero(6, n);
+    screws.setZero(6, n);
+    binomials = internal::BinomialTable(active_joints + max_order + 1, max_order + 1);
+    derivatives.resize(std::size_t(max_order) + 1);
+    layouts.resize(std::size_t(max_order) + 1);
+    const Frame table_frame = frame == Frame::Hybrid ? Frame::Spatial : frame;
+    for (int v = 1; v <= max_order; ++v) {
+      derivatives[std::size_t(v)].setZero(6, internal::entryCount(active_joints, v, frame));
+      layouts[std::size_t(v)] = internal::buildLayout(table_frame, active_joints, v, binomials);
+    }
+    if (frame == Frame::Hybrid) {
+      spatial_derivatives.resize(std::size_t(max_order) + 1);
+      point_derivatives.resize(std::size_t(max_order) + 1);
+      point_derivatives[0].setZero(3, 1);
+      for (int v = 1; v <= max_order; ++v) {
+        spatial_derivatives[std::size_t(v)].setZero(
+            6, internal::entryCount(active_joints, v, Frame::Spatial));
+        point_derivatives[std::size_t(v)].setZero(3, internal::multisetCount(active_joints, v));
+      }
+    }
+  }
+
+  /// Number of distinct entries of order v in this workspace's frame.
+  std::int64_t entries(int v) const { return internal::entryCount(active_joints, v, frame); }
+};
+
+using Data = DataTpl<double>;
+
+namespace internal {
+
+/// \brief Throws std::invalid_argument unless data was built for chain (sizes match).
+template <typename S>
+void checkData(const ChainTpl<S>& chain, const DataTpl<S>& data) {
+  if (data.num_joints != chain.dof()) {
+    fail("Data was built for a chain with ", data.num_joints, " joints; this chain has ",
+         chain.dof());
+  }
+}
+
+/// \brief Throws std::invalid_argument unless q has n finite entries.
+template <typename S, typename Derived>
+void checkConfiguration(const ChainTpl<S>& chain, const Eigen::MatrixBase<Derived>& q,
+                        const char* name = "q") {
+  if (q.size() != chain.dof()) {
+    fail(name, ": expected ", chain.dof(), " joint values, got ", q.size());
+  }
+  if (!q.allFinite()) fail(name, ": contains NaN or inf");
+}
+
+}  // namespace internal
+}  // namespace screwjet

@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// screwjet: higher-order kinematics of lower-pair chains (Müller 2014), header-only on Eigen.
+//
+// Conventions: a screw or twist is (w, v), angular part first. Frames: Spatial (Pinocchio
+// WORLD), Body (LOCAL), Hybrid (LOCAL_WORLD_ALIGNED). Derivatives are stored compactly, one
+// 6-vector per distinct nonzero entry, indexed by sorted multisets (see core/multiset.hpp).
+// Model/data split: an immutable ChainTpl and a preallocated DataTpl; compute* functions fill
+// the Data without allocating, value-returning forms allocate. Formulas cite shared MATH.md.
+#pragma once
+
+#include "screwjet/version.hpp"
+#include "screwjet/config.hpp"
+#include "screwjet/core/types.hpp"
+#include "screwjet/core/errors.hpp"
+#include "screwjet/core/se3.hpp"
+#include "screwjet/core/joint.hpp"
+#include "screwjet/core/multiset.hpp"
+#include "screwjet/core/dispatch.hpp"
+#include "screwjet/model/chain.hpp"
+#include "screwjet/model/data.hpp"
+#include "screwjet/model/dh.hpp"
+#include "screwjet/algorithm/kinematics.hpp"
+#include "screwjet/algorithm/screw_derivatives.hpp"
+#include "screwjet/algorithm/dense.hpp"
