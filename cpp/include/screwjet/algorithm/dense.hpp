@@ -29,8 +29,9 @@ inline std::size_t denseScalarCount(int n, int v) {
 /// the entry, everything outside the pattern is zero.
 /// \param[out] out  6 n^(v+1) scalars.
 /// \note no heap allocation.
-template <typename S>
-void writeDense(const Matrix6X<S>& block, Frame frame, int active, int n, int v, S* out) {
+template <typename Derived, typename S>
+void writeDense(const Eigen::MatrixBase<Derived>& block, Frame frame, int active, int n, int v,
+                S* out) {
   const std::size_t total = denseScalarCount(n, v);
   std::fill(out, out + total, S(0));
   std::array<std::size_t, kMaxOrder + 2> stride{};  // stride[0]: component, [1]: i, [2..]: a

@@ -18,17 +18,19 @@
 
 namespace screwjet::internal {
 
-/// C(a, b), saturating at INT64_MAX instead of overflowing (sizes are checked against it).
+/// C(a, b), saturating at INT64_MAX instead of overflowing (any count that large is far
+/// beyond every memory limit, so sizes are refused before they matter).
 inline std::int64_t binomial(std::int64_t a, std::int64_t b) {
   if (b < 0 || a < b) return 0;
   if (b > a - b) b = a - b;
-  unsigned __int128 r = 1;
-  constexpr auto kMax = static_cast<unsigned __int128>(std::numeric_limits<std::int64_t>::max());
+  constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+  std::int64_t r = 1;
   for (std::int64_t k = 1; k <= b; ++k) {
-    r = r * static_cast<unsigned __int128>(a - b + k) / static_cast<unsigned __int128>(k);
-    if (r > kMax) return std::numeric_limits<std::int64_t>::max();
+    const std::int64_t factor = a - b + k;
+    if (r > kMax / factor) return kMax;
+    r = r * factor / k;  // exact: a product of k consecutive integers is divisible by k!
   }
-  return static_cast<std::int64_t>(r);
+  return r;
 }
 
 /// Number of sorted multisets of size v drawn from k values: C(k + v - 1, v).

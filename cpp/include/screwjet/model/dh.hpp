@@ -63,7 +63,7 @@ ChainTpl<S> chainFromDH(const Eigen::Matrix<S, Eigen::Dynamic, 4>& table,
     internal::fail("DH joint types: expected ", n, " entries, got ", prismatic.size());
   }
   Matrix6X<S> X(6, n);
-  std::vector<Matrix4<S>> offsets(std::size_t(n));
+  std::vector<Matrix4<S>> offsets(static_cast<std::size_t>(n));
   for (int r = 0; r < n; ++r) {
     const S theta = table(r, 0), d = table(r, 1), a = table(r, 2), alpha = table(r, 3);
     const bool slide = !prismatic.empty() && prismatic[std::size_t(r)];

@@ -1,0 +1,145 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Argument parsing and the workspace pool shared by all bindings.
+#include "common.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <sstream>
+
+namespace screwjet::python {
+
+std::size_t& memoryLimit() {
+  static std::size_t limit = kDefaultMemoryLimit;
+  return limit;
+}
+
+Frame parseFrame(const py::handle& frame) {
+  if (py::isinstance<py::str>(frame)) {
+    std::string s = frame.cast<std::string>();
+    for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (s == "spatial" || s == "world") return Frame::Spatial;
+    if (s == "body" || s == "local") return Frame::Body;
+    if (s == "hybrid" || s == "local_world_aligned") return Frame::Hybrid;
+    throw py::value_error("frame: expected 'spatial', 'body' or 'hybrid' (or Pinocchio's "
+                          "'WORLD', 'LOCAL', 'LOCAL_WORLD_ALIGNED'), got '" +
+                          frame.cast<std::string>() + "'");
+  }
+  try {
+    return frame.cast<Frame>();
+  } catch (const py::cast_error&) {
+    throw py::value_error("frame: expected a string or screwjet.Frame, got " +
+                          std::string(py::str(py::type::of(frame).attr("__name__"))));
+  }
+}
+
+std::string shapeOf(const py::array& a) {
+  std::ostringstream os;
+  os << "(";
+  for (py::ssize_t k = 0; k < a.ndim(); ++k) os << (k ? ", " : "") << a.shape(k);
+  if (a.ndim() == 1) os << ",";
+  os << ")";
+  return os.str();
+}
+
+Array asArray(const py::handle& obj, const char* name) {
+  if (py::isinstance<py::array>(obj)) {
+    const char kind = py::reinterpret_borrow<py::array>(obj).dtype().kind();
+    if (kind != 'f' && kind != 'i' && kind != 'u' && kind != 'b') {
+      throw py::value_error(std::string(name) + ": expected a real numeric array, got dtype " +
+                            std::string(py::str(py::reinterpret_borrow<py::array>(obj).dtype())));
+    }
+  } else if (obj.is_none() || py::isinstance<py::str>(obj) || py::isinstance<py::bytes>(obj)) {
+    throw py::value_error(std::string(name) + ": expected a real numeric array, got " +
+                          std::string(py::str(py::type::of(obj).attr("__name__"))));
+  }
+  Array a = Array::ensure(obj);
+  if (!a) {
+    throw py::value_error(std::string(name) + ": expected a real numeric array, got " +
+                          std::string(py::str(py::type::of(obj).attr("__name__"))));
+  }
+  return a;
+}
+
+void requireFinite(const Array& a, const char* name) {
+  const double* p = a.data();
+  for (py::ssize_t k = 0, size = a.size(); k < size; ++k) {
+    if (!std::isfinite(p[k])) throw py::value_error(std::string(name) + ": contains NaN or inf");
+  }
+}
+
+Configurations asConfigurations(const py::handle& q, int n, const char* name) {
+  Configurations c{asArray(q, name)};
+  const auto& a = c.array;
+  if (a.ndim() == 1 && a.shape(0) == n) {
+    c.batch = -1;
+  } else if (a.ndim() == 2 && a.shape(1) == n) {
+    c.batch = a.shape(0);
+  } else {
+    throw py::value_error(std::string(name) + ": expected shape (" + std::to_string(n) +
+                          ",) or (B, " + std::to_string(n) + ") for a chain with " +
+                          std::to_string(n) + " joints, got " + shapeOf(a));
+  }
+  requireFinite(a, name);
+  return c;
+}
+
+int parseBody(const py::handle& body, int n) {
+  if (body.is_none()) return -1;
+  if (!py::isinstance<py::int_>(body) || py::isinstance<py::bool_>(body)) {
+    throw py::value_error("body: expected None (the tip) or an int body index, got " +
+                          std::string(py::str(py::type::of(body).attr("__name__"))));
+  }
+  const long long r = body.cast<long long>();
+  if (r < 0 || r >= n) {
+    throw py::value_error("body: expected None (the tip) or a body index in 0.." +
+                          std::to_string(n - 1) + ", got " + std::to_string(r));
+  }
+  return int(r);
+}
+
+int checkThreads(int num_threads) {
+  if (num_threads < 1 || num_threads > 1024) {
+    throw py::value_error("num_threads: expected an int in 1..1024, got " +
+                          std::to_string(num_threads));
+  }
+  return num_threads;
+}
+
+void checkWorkspace(int active, int order, Frame frame, long double output_bytes) {
+  const long double bytes = (long double)Data::estimateBytes(active, order, frame) + output_bytes;
+  if (bytes > (long double)memoryLimit()) {
+    std::ostringstream os;
+    os << "the order-" << order << " " << frameName(frame) << " derivatives of " << active
+       << " joints need " << bytes << " bytes (workspace and result), over the memory limit of "
+       << memoryLimit() << " bytes; lower the order or raise screwjet.set_memory_limit";
+    throw py::value_error(os.str());
+  }
+}
+
+PyChain::Lease PyChain::acquire(Frame frame, int max_order, int body) const {
+  const std::tuple<int, int, int> key{int(frame), max_order, body};
+  {
+    std::lock_guard<std::mutex> lock(pool_->mutex);
+    auto it = pool_->free.find(key);
+    if (it != pool_->free.end() && !it->second.empty()) {
+      std::unique_ptr<Data> data = std::move(it->second.back());
+      it->second.pop_back();
+      pool_->bytes -= Data::estimateBytes(data->active_joints, data->max_order, data->frame);
+      return Lease(*this, key, std::move(data));
+    }
+  }
+  return Lease(*this, key, std::make_unique<Data>(chain_, max_order, frame, body, memoryLimit()));
+}
+
+void PyChain::release(const std::tuple<int, int, int>& key, std::unique_ptr<Data> data) const {
+  constexpr std::size_t kKeepPerKey = 8;  // enough for the threads of a batch call
+  const std::size_t bytes = Data::estimateBytes(data->active_joints, data->max_order, data->frame);
+  std::lock_guard<std::mutex> lock(pool_->mutex);
+  auto& free = pool_->free[key];
+  if (free.size() < kKeepPerKey && pool_->bytes + bytes <= memoryLimit()) {
+    pool_->bytes += bytes;
+    free.push_back(std::move(data));
+  }
+}
+
+}  // namespace screwjet::python

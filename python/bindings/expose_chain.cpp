@@ -1,0 +1,241 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// screwjet.Chain: factories (spatial, body-fixed, DH), read-only properties, pickling.
+#include <pybind11/stl.h>
+
+#include "common.hpp"
+#include "conversions.hpp"
+
+namespace screwjet::python {
+
+namespace {
+
+std::vector<JointType> parseKinds(const py::handle& kinds, int n) {
+  std::vector<JointType> out;
+  if (kinds.is_none()) return out;
+  if (py::isinstance<py::str>(kinds)) {
+    throw py::value_error("kinds: expected a sequence of " + std::to_string(n) +
+                          " joint kinds ('revolute', 'prismatic', 'helical'), got a string");
+  }
+  for (const py::handle& k : kinds) {
+    const std::string s = py::str(k).cast<std::string>();
+    if (s == "revolute" || s == "R") {
+      out.push_back(JointType::Revolute);
+    } else if (s == "prismatic" || s == "P") {
+      out.push_back(JointType::Prismatic);
+    } else if (s == "helical" || s == "H") {
+      out.push_back(JointType::Helical);
+    } else {
+      throw py::value_error("kinds: expected 'revolute', 'prismatic' or 'helical', got '" + s +
+                            "'");
+    }
+  }
+  return out;
+}
+
+py::array_t<double> screwsOut(const Matrix6X<double>& X) {
+  py::array_t<double> out({py::ssize_t(6), py::ssize_t(X.cols())});
+  Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(out.mutable_data(), 6,
+                                                                       X.cols()) = X;
+  return out;
+}
+
+template <typename Get>
+py::array_t<double> posesOut(int n, Get&& get) {
+  py::array_t<double> out({py::ssize_t(n), py::ssize_t(4), py::ssize_t(4)});
+  for (int r = 0; r < n; ++r) storePose(get(r), out.mutable_data() + 16 * r);
+  return out;
+}
+
+py::array_t<double> poseOut(const SE3& T) {
+  py::array_t<double> out({py::ssize_t(4), py::ssize_t(4)});
+  storePose(T, out.mutable_data());
+  return out;
+}
+
+}  // namespace
+
+void exposeChain(py::module_& m) {
+  py::class_<PyChain>(m, "Chain", R"doc(An immutable serial chain of one-DOF joints (MATH.md §2).
+
+Joint r (0-based) connects body r-1 (ground for r = 0) to body r. Both descriptions are kept
+and converted exactly: body-fixed C_r = C_{r-1} B_r exp(X_r q_r), and spatial (product of
+exponentials) C_r = exp(Y_0 q_0) ... exp(Y_r q_r) A_r. The tip frame sits on the last body.
+A Chain may be shared by any number of threads: each call takes its own workspace.
+
+Build one with Chain.from_spatial, Chain.from_body or Chain.from_dh.)doc")
+      .def_static(
+          "from_spatial",
+          [](const py::object& screws, const py::object& home, const py::object& body_poses,
+             const py::object& kinds) {
+            const Matrix6X<double> Y = screwSet(screws, "screws");
+            const int n = int(Y.cols());
+            std::vector<Matrix4<double>> A;
+            if (!body_poses.is_none()) A = poseStack(body_poses, "body_poses", n);
+            return PyChain(Chain::fromSpatial(Y, matrix4(home, "home"), A, parseKinds(kinds, n)));
+          },
+          py::arg("screws"), py::arg("home"), py::arg("body_poses") = py::none(),
+          py::arg("kinds") = py::none(),
+          R"doc(Chain from the spatial (product-of-exponentials) description.
+
+Parameters
+----------
+screws : (6, n) array
+    Y_r, the joint screws (w, v) in the spatial frame at q = 0, one per column.
+home : (4, 4) array
+    The tip pose at q = 0.
+body_poses : (n, 4, 4) array, optional
+    A_r, the pose of body r at q = 0. By default every body frame coincides with the
+    home frame at q = 0.
+kinds : sequence of str, optional
+    'revolute' | 'prismatic' | 'helical' per joint, checked against the screws; inferred
+    from them when omitted (unit w and zero pitch: revolute; unit w: helical; w = 0 and
+    unit v: prismatic).
+
+Raises
+------
+ValueError
+    For a wrong shape, NaN/inf, a zero screw, an axis that is not of unit length (within
+    1e-6; such axes are rescaled exactly), a pose that is not a rigid transformation, or
+    kinds that contradict the screws.)doc")
+      .def_static(
+          "from_body",
+          [](const py::object& screws, const py::object& offsets, const py::object& tip,
+             const py::object& kinds) {
+            const Matrix6X<double> X = screwSet(screws, "screws");
+            const int n = int(X.cols());
+            std::optional<Matrix4<double>> T;
+            if (!tip.is_none()) T = matrix4(tip, "tip");
+            return PyChain(
+                Chain::fromBody(X, poseStack(offsets, "offsets", n), T, parseKinds(kinds, n)));
+          },
+          py::arg("screws"), py::arg("offsets"), py::arg("tip") = py::none(),
+          py::arg("kinds") = py::none(),
+          R"doc(Chain from the body-fixed description.
+
+Parameters
+----------
+screws : (6, n) array
+    X_r, the joint screw of joint r in body r's own frame.
+offsets : (n, 4, 4) array
+    B_r, the pose of body r relative to body r-1 at q_r = 0.
+tip : (4, 4) array, optional
+    The tip frame relative to the last body (identity by default).
+kinds : sequence of str, optional
+    As in from_spatial.)doc")
+      .def_static(
+          "from_dh",
+          [](const py::object& table, const std::string& convention, const py::object& joint_types,
+             const py::object& tip) {
+            Array t = asArray(table, "table");
+            requireShape(t, {-1, 4}, "table");
+            requireFinite(t, "table");
+            DHConvention c;
+            if (convention == "standard") {
+              c = DHConvention::Standard;
+            } else if (convention == "modified") {
+              c = DHConvention::Modified;
+            } else {
+              throw py::value_error("convention: expected 'standard' or 'modified', got '" +
+                                    convention + "'");
+            }
+            const int n = int(t.shape(0));
+            std::vector<bool> prismatic;
+            if (!joint_types.is_none()) {
+              for (JointType k : parseKinds(joint_types, n)) {
+                if (k == JointType::Helical) {
+                  throw py::value_error("joint_types: DH rows are 'revolute' or 'prismatic'");
+                }
+                prismatic.push_back(k == JointType::Prismatic);
+              }
+            }
+            std::optional<Matrix4<double>> T;
+            if (!tip.is_none()) T = matrix4(tip, "tip");
+            const Eigen::Matrix<double, Eigen::Dynamic, 4> rows =
+                Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor>>(
+                    t.data(), n, 4);
+            return PyChain(chainFromDH<double>(rows, c, prismatic, T));
+          },
+          py::arg("table"), py::arg("convention") = "standard", py::arg("joint_types") = py::none(),
+          py::arg("tip") = py::none(),
+          R"doc(Chain from a Denavit-Hartenberg table.
+
+Parameters
+----------
+table : (n, 4) array
+    Rows (theta_offset, d, a, alpha): metres and radians.
+convention : {'standard', 'modified'}
+    standard: T_r = RotZ(theta + q) TransZ(d) TransX(a) RotX(alpha);
+    modified (Craig): T_r = RotX(alpha) TransX(a) RotZ(theta + q) TransZ(d), the row holding
+    a_{r-1} and alpha_{r-1}. Prismatic rows add q to d instead.
+joint_types : sequence of str, optional
+    'revolute' (default) or 'prismatic' per row.
+tip : (4, 4) array, optional
+    The tip frame relative to the last DH frame.
+
+Body r's frame is DH frame r.)doc")
+      .def_property_readonly("dof", [](const PyChain& c) { return c.chain().dof(); },
+                             "Number of joints n.")
+      .def_property_readonly(
+          "kinds",
+          [](const PyChain& c) {
+            std::vector<std::string> out;
+            for (int i = 0; i < c.chain().dof(); ++i) out.emplace_back(jointTypeName(c.chain().jointType(i)));
+            return out;
+          },
+          "Joint kinds, 'revolute' | 'prismatic' | 'helical', one per joint.")
+      .def_property_readonly(
+          "pitches",
+          [](const PyChain& c) {
+            py::array_t<double> out(c.chain().dof());
+            for (int i = 0; i < c.chain().dof(); ++i) out.mutable_at(i) = c.chain().pitch(i);
+            return out;
+          },
+          "Pitch h = w . v of each joint (0 for revolute and prismatic), (n,).")
+      .def_property_readonly(
+          "spatial_screws_at_zero", [](const PyChain& c) { return screwsOut(c.chain().spatialScrewsAtZero()); },
+          "Y_r: joint screws in the spatial frame at q = 0, (6, n) (a copy).")
+      .def_property_readonly(
+          "body_screws", [](const PyChain& c) { return screwsOut(c.chain().bodyScrews()); },
+          "X_r: joint screws in their own body frames, (6, n) (a copy).")
+      .def_property_readonly(
+          "relative_placements",
+          [](const PyChain& c) {
+            return posesOut(c.chain().dof(), [&](int r) { return c.chain().relativePlacement(r); });
+          },
+          "B_r: pose of body r relative to body r-1 at q = 0, (n, 4, 4).")
+      .def_property_readonly(
+          "reference_placements",
+          [](const PyChain& c) {
+            return posesOut(c.chain().dof(), [&](int r) { return c.chain().referencePlacement(r); });
+          },
+          "A_r = C_r(0): pose of body r at q = 0, (n, 4, 4).")
+      .def_property_readonly("tip", [](const PyChain& c) { return poseOut(c.chain().tip()); },
+                             "Tip frame relative to the last body, (4, 4).")
+      .def_property_readonly("home", [](const PyChain& c) { return poseOut(c.chain().home()); },
+                             "Tip pose at q = 0, (4, 4).")
+      .def("__repr__",
+           [](const PyChain& c) {
+             std::string kinds;
+             for (int i = 0; i < c.chain().dof(); ++i) kinds += jointTypeName(c.chain().jointType(i))[0];
+             for (char& ch : kinds) ch = char(ch - 'a' + 'A');
+             return "Chain(dof=" + std::to_string(c.chain().dof()) + ", kinds='" + kinds + "')";
+           })
+      .def(py::pickle(
+          [](const PyChain& c) {
+            std::vector<std::string> kinds;
+            for (int i = 0; i < c.chain().dof(); ++i) kinds.emplace_back(jointTypeName(c.chain().jointType(i)));
+            return py::make_tuple(
+                screwsOut(c.chain().bodyScrews()),
+                posesOut(c.chain().dof(), [&](int r) { return c.chain().relativePlacement(r); }),
+                poseOut(c.chain().tip()), kinds);
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 4) throw py::value_error("Chain: invalid pickle state");
+            const Matrix6X<double> X = screwSet(t[0], "screws");
+            const int n = int(X.cols());
+            return PyChain(Chain::fromBody(X, poseStack(t[1], "offsets", n),
+                                           matrix4(t[2], "tip"), parseKinds(t[3], n)));
+          }));
+}
+
+}  // namespace screwjet::python

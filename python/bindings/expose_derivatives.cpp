@@ -1,0 +1,265 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// screw_derivatives (compact values + index), its dense export, jacobian_derivative.
+#include <sstream>
+
+#include "common.hpp"
+
+namespace screwjet::python {
+
+namespace {
+
+int checkOrder(int order) {
+  if (order < 1 || order > kMaxOrder) {
+    throw py::value_error("order: expected an int in 1.." + std::to_string(kMaxOrder) +
+                          " (screwjet.MAX_ORDER), got " + std::to_string(order));
+  }
+  return order;
+}
+
+std::string denseShapeText(py::ssize_t batch, int n, int order) {
+  std::ostringstream os;
+  os << "(";
+  if (batch >= 0) os << batch << ", ";
+  os << "6";
+  for (int k = 0; k <= order; ++k) os << ", " << n;
+  os << ")";
+  return os.str();
+}
+
+// Shape (B?, 6, n, ..., n) after checking its size against the limit, before allocating.
+std::vector<py::ssize_t> denseShape(py::ssize_t batch, int n, int order, std::int64_t entries,
+                                    const py::object& max_bytes) {
+  const std::size_t limit =
+      max_bytes.is_none() ? memoryLimit() : std::size_t(std::max<long long>(0, max_bytes.cast<long long>()));
+  const long double bytes = (long double)denseScalarCount(n, order) * sizeof(double) *
+                            (long double)(batch >= 0 ? std::max<py::ssize_t>(batch, 1) : 1);
+  if (bytes > (long double)limit) {
+    std::ostringstream os;
+    os << "the dense order-" << order << " tensor " << denseShapeText(batch, n, order) << " needs "
+       << bytes << " bytes, over the limit of " << limit
+       << " bytes (max_bytes= or screwjet.set_memory_limit); the compact form "
+          "screw_derivatives(...).values with .index holds the same information in "
+       << entries << " columns";
+    throw py::value_error(os.str());
+  }
+  std::vector<py::ssize_t> shape;
+  if (batch >= 0) shape.push_back(batch);
+  shape.push_back(6);
+  for (int k = 0; k <= order; ++k) shape.push_back(n);
+  return shape;
+}
+
+/// The order-v derivatives of one call: values (6, m) or (B, 6, m) and their index rows.
+struct ScrewDerivatives {
+  py::array_t<double> values;
+  int order;
+  int dof;
+  int active;
+  int body;
+  Frame frame;
+  py::ssize_t batch;
+  py::object index_cache = py::none();
+
+  std::int64_t entries() const { return internal::entryCount(active, order, frame); }
+
+  py::object index() {
+    if (index_cache.is_none()) {
+      DerivativeIndex idx = derivativeIndex(frame, active, order);
+      py::array_t<std::int64_t> out({py::ssize_t(idx.rows()), py::ssize_t(idx.cols())});
+      std::copy(idx.data(), idx.data() + idx.size(), out.mutable_data());
+      out.attr("flags").attr("writeable") = false;
+      index_cache = out;
+    }
+    return index_cache;
+  }
+
+  py::array_t<double> dense(const py::object& max_bytes) const {
+    py::array_t<double> out(denseShape(batch, dof, order, entries(), max_bytes));
+    const std::int64_t m = entries();
+    const std::size_t per = denseScalarCount(dof, order);
+    const double* src = values.data();
+    double* dst = out.mutable_data();
+    const py::ssize_t count = batch >= 0 ? batch : 1;
+    py::gil_scoped_release release;
+    for (py::ssize_t b = 0; b < count; ++b) {
+      writeDense(Eigen::Map<const Matrix6X<double>>(src + 6 * m * b, 6, m), frame, active, dof,
+                 order, dst + per * std::size_t(b));
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
+void exposeDerivatives(py::module_& m) {
+  py::class_<ScrewDerivatives>(m, "ScrewDerivatives", R"doc(The distinct nonzero partial derivatives of one order (compact form).
+
+Attributes
+----------
+values : (6, m) array, or (B, 6, m) for a batch
+    Column c is d^v X_i / dq_b1 ... dq_bv for the row c = (i, b_1, ..., b_v) of `index`,
+    with X_i the joint screw in `frame` (rows (w, v)). Read-only.
+index : (m, order + 1) int64 array
+    Rows (i, b_1, ..., b_v), 0-based, b sorted ascending; canonical order: i ascending,
+    then colex order of b. spatial: b_v < i; body: b_1 > i; hybrid: every multiset.
+order, frame, dof, body
+dense() : the (6, n, n, ..., n) tensor.)doc")
+      .def_property_readonly("values", [](const ScrewDerivatives& d) { return d.values; })
+      .def_property_readonly("index", &ScrewDerivatives::index)
+      .def_readonly("order", &ScrewDerivatives::order)
+      .def_readonly("dof", &ScrewDerivatives::dof)
+      .def_property_readonly("frame", [](const ScrewDerivatives& d) { return std::string(frameName(d.frame)); })
+      .def_property_readonly("body", [](const ScrewDerivatives& d) -> py::object {
+        return d.body < 0 ? py::object(py::none()) : py::object(py::int_(d.body));
+      })
+      .def("__len__", [](const ScrewDerivatives& d) { return d.entries(); },
+           "Number m of distinct entries.")
+      .def("dense", &ScrewDerivatives::dense, py::arg("max_bytes") = py::none(),
+           R"doc(The dense tensor D (6, n, n, ..., n) (or (B, 6, n, ...)), order trailing n-axes:
+D[:, i, a_1, ..., a_v] = d^v X_i / dq_a1 ... dq_av, symmetric in the a's, zero outside the
+pattern. Its size is checked first: above max_bytes (default screwjet.get_memory_limit(),
+1 GiB) it raises ValueError and points to the compact form. Returns a new array.)doc")
+      .def("__repr__", [](const ScrewDerivatives& d) {
+        return "ScrewDerivatives(order=" + std::to_string(d.order) + ", frame='" +
+               frameName(d.frame) + "', dof=" + std::to_string(d.dof) +
+               ", entries=" + std::to_string(d.entries()) + ")";
+      });
+
+  m.def(
+      "screw_derivatives",
+      [](const PyChain& c, const py::object& q_obj, int order, const py::object& frame_obj,
+         const py::object& body_obj, int num_threads) {
+        const int n = c.chain().dof();
+        checkOrder(order);
+        const Configurations q = asConfigurations(q_obj, n);
+        const Frame frame = parseFrame(frame_obj);
+        const int body = parseBody(body_obj, n);
+        const int active = body < 0 ? n : body + 1;
+        const std::int64_t mcols = internal::entryCount(active, order, frame);
+        const py::ssize_t m6 = 6 * py::ssize_t(mcols);
+        // Column-major per sample (strides 8, 48): each sample is one Matrix6X, copied whole.
+        std::vector<py::ssize_t> shape{6, py::ssize_t(mcols)};
+        std::vector<py::ssize_t> strides{8, 48};
+        if (q.batch >= 0) {
+          shape.insert(shape.begin(), q.batch);
+          strides.insert(strides.begin(), 8 * m6);
+        }
+        checkWorkspace(active, order, frame, (long double)m6 * 8 * (long double)q.count());
+        py::array_t<double> values(shape, strides);
+        double* o = values.mutable_data();
+        runBatch(c, frame, order, body, q.count(), checkThreads(num_threads),
+                 [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
+                   for (py::ssize_t b = b0; b < b1; ++b) {
+                     internal::jointScrewsKernel<double>(c.chain(), d,
+                                                         Eigen::Map<const Eigen::VectorXd>(q.row(b), n));
+                     internal::withOrder(order, [&](auto k) {
+                       internal::derivativesUpTo<decltype(k)::value>(d);
+                     });
+                     std::copy(d.derivatives[std::size_t(order)].data(),
+                               d.derivatives[std::size_t(order)].data() + m6, o + m6 * b);
+                   }
+                 });
+        values.attr("flags").attr("writeable") = false;
+        return ScrewDerivatives{values, order, n, active, body, frame, q.batch};
+      },
+      py::arg("chain"), py::arg("q"), py::arg("order"), py::arg("frame") = "spatial",
+      py::arg("body") = py::none(), py::arg("num_threads") = 1,
+      R"doc(Partial derivatives of order `order` of the joint screws at q, compact (MATH.md §4).
+
+spatial: d^v S_i / dq_b1..dq_bv = [S_b1, [S_b2, ... [S_bv, S_i]]] for b_v < i, else 0;
+body:    d^v J_i / dq_b1..dq_bv = [[[J_i, J_b1], J_b2], ... J_bv] for b_1 > i, else 0;
+hybrid:  the Leibniz rule over H_i = S_i + N(p) S_i (every multiset is nonzero).
+Each distinct spatial/body entry costs one Lie bracket of the order below.
+
+Parameters
+----------
+chain : Chain
+q : (n,) or (B, n) array
+order : int
+    1..screwjet.MAX_ORDER.
+frame : {'spatial', 'body', 'hybrid'} or Frame
+body : int, optional
+    Target body r (body and hybrid frames are those of body r; only joints 0..r count).
+num_threads : int
+    Worker threads for a batch.
+
+Returns
+-------
+ScrewDerivatives
+    .values (6, m) / (B, 6, m), .index (m, order + 1), .dense(). m = C(n + v - 1, v + 1)
+    for spatial and body, n C(n + v - 1, v) for hybrid.
+
+Raises
+------
+ValueError
+    Wrong shape, NaN/inf in q, order out of range, unknown frame, or a workspace over the
+    memory limit (screwjet.set_memory_limit).)doc");
+
+  m.def(
+      "jacobian_derivative",
+      [](const PyChain& c, const py::object& q_obj, int order, const py::object& frame_obj,
+         const py::object& body_obj, const py::object& max_bytes, int num_threads) {
+        const int n = c.chain().dof();
+        checkOrder(order);
+        const Configurations q = asConfigurations(q_obj, n);
+        const Frame frame = parseFrame(frame_obj);
+        const int body = parseBody(body_obj, n);
+        const int active = body < 0 ? n : body + 1;
+        py::array_t<double> out(
+            denseShape(q.batch, n, order, internal::entryCount(active, order, frame), max_bytes));
+        const std::size_t per = denseScalarCount(n, order);
+        double* o = out.mutable_data();
+        runBatch(c, frame, order, body, q.count(), checkThreads(num_threads),
+                 [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
+                   for (py::ssize_t b = b0; b < b1; ++b) {
+                     internal::jointScrewsKernel<double>(c.chain(), d,
+                                                         Eigen::Map<const Eigen::VectorXd>(q.row(b), n));
+                     internal::withOrder(order, [&](auto k) {
+                       internal::derivativesUpTo<decltype(k)::value>(d);
+                     });
+                     writeDense(d.derivatives[std::size_t(order)], frame, active, n, order,
+                                o + per * std::size_t(b));
+                   }
+                 });
+        return out;
+      },
+      py::arg("chain"), py::arg("q"), py::arg("order"), py::arg("frame") = "spatial",
+      py::arg("body") = py::none(), py::arg("max_bytes") = py::none(), py::arg("num_threads") = 1,
+      R"doc(Dense derivative of the Jacobian: screw_derivatives(...).dense() in one call.
+
+Returns D of shape (6, n, n, ..., n) (order trailing n-axes; (B, ...) for a batch) with
+D[:, i, a_1, ..., a_v] = d^v X_i / dq_a1 ... dq_av. Order 1 is the kinematic Hessian:
+D[:, i, j] = d J[:, i] / dq_j. Raises ValueError above max_bytes (default: the memory limit).)doc");
+
+  m.def(
+      "entry_count",
+      [](int n, int order, const py::object& frame) {
+        if (n < 0) throw py::value_error("n: expected a non-negative joint count");
+        if (order < 0) throw py::value_error("order: expected a non-negative int");
+        return internal::entryCount(n, order, parseFrame(frame));
+      },
+      py::arg("n"), py::arg("order"), py::arg("frame") = "spatial",
+      R"doc(Number of distinct nonzero order-`order` entries for n joints: C(n + v - 1, v + 1)
+(spatial, body) or n C(n + v - 1, v) (hybrid); n for order 0.)doc");
+
+  m.def(
+      "derivative_index",
+      [](int n, int order, const py::object& frame) {
+        checkOrder(order);
+        if (n < 1) throw py::value_error("n: expected at least one joint");
+        const Frame f = parseFrame(frame);
+        const long double bytes = (long double)internal::entryCount(n, order, f) * (order + 1) * 8;
+        if (bytes > (long double)memoryLimit()) {
+          throw py::value_error("derivative_index: the table needs " + std::to_string(double(bytes)) +
+                                " bytes, over the memory limit");
+        }
+        DerivativeIndex idx = derivativeIndex(f, n, order);
+        py::array_t<std::int64_t> out({py::ssize_t(idx.rows()), py::ssize_t(idx.cols())});
+        std::copy(idx.data(), idx.data() + idx.size(), out.mutable_data());
+        return out;
+      },
+      py::arg("n"), py::arg("order"), py::arg("frame") = "spatial",
+      R"doc(The (m, order + 1) rows (i, b_1, ..., b_v) of the canonical entry order (see ScrewDerivatives).)doc");
+}
+
+}  // namespace screwjet::python

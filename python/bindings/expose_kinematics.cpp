@@ -1,0 +1,114 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// fk, body_poses, jacobian: single q (n,) or batches (B, n), GIL released.
+#include "common.hpp"
+
+namespace screwjet::python {
+
+namespace {
+
+// Leading batch axis, if any, followed by `tail`.
+std::vector<py::ssize_t> batchShape(const Configurations& q, std::vector<py::ssize_t> tail) {
+  if (q.batch >= 0) tail.insert(tail.begin(), q.batch);
+  return tail;
+}
+
+}  // namespace
+
+void exposeKinematics(py::module_& m) {
+  m.def(
+      "fk",
+      [](const PyChain& c, const py::object& q_obj, int num_threads) {
+        const Configurations q = asConfigurations(q_obj, c.chain().dof());
+        py::array_t<double> out(batchShape(q, {4, 4}));
+        double* o = out.mutable_data();
+        runBatch(c, Frame::Spatial, 0, -1, q.count(), checkThreads(num_threads),
+                 [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
+                   for (py::ssize_t b = b0; b < b1; ++b) {
+                     internal::forwardKinematicsKernel<double>(
+                         c.chain(), d, Eigen::Map<const Eigen::VectorXd>(q.row(b), d.num_joints));
+                     storePose(d.target, o + 16 * b);
+                   }
+                 });
+        return out;
+      },
+      py::arg("chain"), py::arg("q"), py::arg("num_threads") = 1,
+      R"doc(Tip pose f(q).
+
+Parameters
+----------
+chain : Chain
+q : (n,) or (B, n) array
+num_threads : int
+    Worker threads for a batch (each with its own workspace; the GIL is released).
+
+Returns
+-------
+(4, 4) or (B, 4, 4) array (new).)doc");
+
+  m.def(
+      "body_poses",
+      [](const PyChain& c, const py::object& q_obj, int num_threads) {
+        const int n = c.chain().dof();
+        const Configurations q = asConfigurations(q_obj, n);
+        py::array_t<double> out(batchShape(q, {n, 4, 4}));
+        double* o = out.mutable_data();
+        runBatch(c, Frame::Spatial, 0, -1, q.count(), checkThreads(num_threads),
+                 [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
+                   for (py::ssize_t b = b0; b < b1; ++b) {
+                     internal::forwardKinematicsKernel<double>(
+                         c.chain(), d, Eigen::Map<const Eigen::VectorXd>(q.row(b), n));
+                     for (int r = 0; r < n; ++r) storePose(d.poses[std::size_t(r)], o + 16 * (b * n + r));
+                   }
+                 });
+        return out;
+      },
+      py::arg("chain"), py::arg("q"), py::arg("num_threads") = 1,
+      R"doc(Poses C_r(q) of every body.
+
+Returns
+-------
+(n, 4, 4) or (B, n, 4, 4) array (new); [r] is the body moved by joint r.)doc");
+
+  m.def(
+      "jacobian",
+      [](const PyChain& c, const py::object& q_obj, const py::object& frame_obj,
+         const py::object& body_obj, int num_threads) {
+        const int n = c.chain().dof();
+        const Configurations q = asConfigurations(q_obj, n);
+        const Frame frame = parseFrame(frame_obj);
+        const int body = parseBody(body_obj, n);
+        py::array_t<double> out(batchShape(q, {6, n}));
+        double* o = out.mutable_data();
+        runBatch(c, frame, 0, body, q.count(), checkThreads(num_threads),
+                 [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
+                   for (py::ssize_t b = b0; b < b1; ++b) {
+                     internal::jointScrewsKernel<double>(c.chain(), d,
+                                                         Eigen::Map<const Eigen::VectorXd>(q.row(b), n));
+                     Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(o + 6 * n * b, 6, n) =
+                         d.screws;
+                   }
+                 });
+        return out;
+      },
+      py::arg("chain"), py::arg("q"), py::arg("frame") = "spatial", py::arg("body") = py::none(),
+      py::arg("num_threads") = 1,
+      R"doc(The joint screws at q: the columns of the Jacobian of the target frame (MATH.md §3).
+
+Parameters
+----------
+chain : Chain
+q : (n,) or (B, n) array
+frame : {'spatial', 'body', 'hybrid'} or Frame
+    spatial: S_i = Ad(C_i) X_i (Pinocchio WORLD); body: Ad(F^-1) S_i in the target frame F
+    (LOCAL); hybrid: (w_i, v_i + w_i x p), the target origin p with spatial axes
+    (LOCAL_WORLD_ALIGNED). Pinocchio's names are accepted too.
+body : int, optional
+    Target body r (0-based): only joints 0..r move it, columns i > r are zero. Default: the tip.
+num_threads : int
+
+Returns
+-------
+(6, n) or (B, 6, n) array (new), rows (w, v): the twist of the target is J @ q'.)doc");
+}
+
+}  // namespace screwjet::python

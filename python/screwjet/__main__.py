@@ -1,0 +1,9 @@
+"""``python -m screwjet``: the Panda report (see :mod:`screwjet.cli`)."""
+
+from __future__ import annotations
+
+import sys
+
+from .cli import main
+
+sys.exit(main())
