@@ -85,14 +85,21 @@ Configurations asConfigurations(const py::handle& q, int n, const char* name) {
 
 int parseBody(const py::handle& body, int n) {
   if (body.is_none()) return -1;
-  if (!py::isinstance<py::int_>(body) || py::isinstance<py::bool_>(body)) {
+  // Any integer (Python int, numpy integer: anything with __index__), but not a bool.
+  py::object index;
+  if (!py::isinstance<py::bool_>(body) && PyIndex_Check(body.ptr())) {
+    index = py::reinterpret_steal<py::object>(PyNumber_Index(body.ptr()));
+    if (!index) PyErr_Clear();
+  }
+  if (!index) {
     throw py::value_error("body: expected None (the tip) or an int body index, got " +
                           std::string(py::str(py::type::of(body).attr("__name__"))));
   }
-  const long long r = body.cast<long long>();
-  if (r < 0 || r >= n) {
+  int overflow = 0;
+  const long long r = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+  if (overflow != 0 || r < 0 || r >= n) {
     throw py::value_error("body: expected None (the tip) or a body index in 0.." +
-                          std::to_string(n - 1) + ", got " + std::to_string(r));
+                          std::to_string(n - 1) + ", got " + std::string(py::str(index)));
   }
   return int(r);
 }
@@ -116,30 +123,35 @@ void checkWorkspace(int active, int order, Frame frame, long double output_bytes
   }
 }
 
-PyChain::Lease PyChain::acquire(Frame frame, int max_order, int body) const {
-  const std::tuple<int, int, int> key{int(frame), max_order, body};
-  {
-    std::lock_guard<std::mutex> lock(pool_->mutex);
-    auto it = pool_->free.find(key);
-    if (it != pool_->free.end() && !it->second.empty()) {
-      std::unique_ptr<Data> data = std::move(it->second.back());
-      it->second.pop_back();
-      pool_->bytes -= Data::estimateBytes(data->active_joints, data->max_order, data->frame);
-      return Lease(*this, key, std::move(data));
-    }
-  }
-  return Lease(*this, key, std::make_unique<Data>(chain_, max_order, frame, body, memoryLimit()));
+template <>
+std::unique_ptr<Data> makeWorkspace<Data>(const Chain& chain, const WorkspaceKey& key) {
+  return std::make_unique<Data>(chain, std::get<1>(key), Frame(std::get<0>(key)), std::get<2>(key),
+                                memoryLimit());
 }
 
-void PyChain::release(const std::tuple<int, int, int>& key, std::unique_ptr<Data> data) const {
-  constexpr std::size_t kKeepPerKey = 8;  // enough for the threads of a batch call
-  const std::size_t bytes = Data::estimateBytes(data->active_joints, data->max_order, data->frame);
-  std::lock_guard<std::mutex> lock(pool_->mutex);
-  auto& free = pool_->free[key];
-  if (free.size() < kKeepPerKey && pool_->bytes + bytes <= memoryLimit()) {
-    pool_->bytes += bytes;
-    free.push_back(std::move(data));
-  }
+template <>
+std::unique_ptr<TimeData> makeWorkspace<TimeData>(const Chain& chain, const WorkspaceKey& key) {
+  return std::make_unique<TimeData>(chain, std::get<1>(key), Frame(std::get<0>(key)),
+                                    std::get<2>(key));
+}
+
+template <>
+std::unique_ptr<FkData> makeWorkspace<FkData>(const Chain& chain, const WorkspaceKey& key) {
+  return std::make_unique<FkData>(chain, std::get<1>(key), std::get<2>(key), memoryLimit());
+}
+
+std::size_t workspaceBytes(const Data& w) {
+  return Data::estimateBytes(w.active_joints, w.max_order, w.frame);
+}
+
+std::size_t workspaceBytes(const TimeData& w) {
+  return std::size_t(w.num_joints) * std::size_t(w.max_order + 1) * 3 * 6 * sizeof(double);
+}
+
+std::size_t workspaceBytes(const FkData& w) {
+  std::size_t bytes = 0;
+  for (const auto& b : w.blocks) bytes += std::size_t(b.size()) * sizeof(double);
+  return bytes;
 }
 
 }  // namespace screwjet::python

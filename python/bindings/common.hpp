@@ -59,57 +59,102 @@ int checkThreads(int num_threads);
 /// order, frame) plus `output_bytes` would exceed the memory limit.
 void checkWorkspace(int active, int order, Frame frame, long double output_bytes);
 
-/// The immutable chain plus a pool of workspaces keyed by (frame, order, body): a call takes
-/// a Data from the pool (or builds one), uses it with the GIL released, and returns it, so
-/// concurrent calls on one chain never share a Data.
+/// Key of a pooled workspace: (frame, order, body).
+using WorkspaceKey = std::tuple<int, int, int>;
+
+/// Builds a workspace of type W for a key (size-checked against the memory limit).
+template <typename W>
+std::unique_ptr<W> makeWorkspace(const Chain& chain, const WorkspaceKey& key);
+
+/// Bytes a pooled workspace holds, for the pool's budget.
+std::size_t workspaceBytes(const Data& w);
+std::size_t workspaceBytes(const TimeData& w);
+std::size_t workspaceBytes(const FkData& w);
+
+/// The immutable chain plus pools of workspaces (Data, TimeData, FkData): a call takes one
+/// (or builds it), uses it with the GIL released, and gives it back, so concurrent calls on
+/// one chain never share a workspace.
 class PyChain {
  public:
-  explicit PyChain(Chain chain) : chain_(std::move(chain)), pool_(std::make_unique<Pool>()) {}
+  explicit PyChain(Chain chain) : chain_(std::move(chain)), pools_(std::make_unique<Pools>()) {}
   const Chain& chain() const { return chain_; }
 
+  template <typename W>
   class Lease {
    public:
-    Lease(const PyChain& owner, std::tuple<int, int, int> key, std::unique_ptr<Data> data)
-        : owner_(&owner), key_(key), data_(std::move(data)) {}
-    Lease(Lease&&) = default;
-    Lease& operator=(Lease&&) = default;
+    Lease(const PyChain& owner, WorkspaceKey key, std::unique_ptr<W> w)
+        : owner_(&owner), key_(key), w_(std::move(w)) {}
+    Lease(Lease&&) noexcept = default;
+    Lease& operator=(Lease&&) noexcept = default;
     Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
     ~Lease() {
-      if (data_) owner_->release(key_, std::move(data_));
+      if (w_) owner_->release(key_, std::move(w_));
     }
-    Data& operator*() const { return *data_; }
-    Data* operator->() const { return data_.get(); }
+    W& operator*() const { return *w_; }
+    W* operator->() const { return w_.get(); }
 
    private:
     const PyChain* owner_;
-    std::tuple<int, int, int> key_;
-    std::unique_ptr<Data> data_;
+    WorkspaceKey key_;
+    std::unique_ptr<W> w_;
   };
 
-  /// A workspace for (frame, max_order, body); builds one (size-checked) if none is free.
-  Lease acquire(Frame frame, int max_order, int body) const;
+  /// A workspace of type W for (frame, order, body), from the pool or newly built.
+  template <typename W = Data>
+  Lease<W> acquire(Frame frame, int order, int body) const {
+    const WorkspaceKey key{int(frame), order, body};
+    {
+      std::lock_guard<std::mutex> lock(pools_->mutex);
+      auto& free = pools_->get<W>()[key];
+      if (!free.empty()) {
+        std::unique_ptr<W> w = std::move(free.back());
+        free.pop_back();
+        pools_->bytes -= workspaceBytes(*w);
+        return Lease<W>(*this, key, std::move(w));
+      }
+    }
+    return Lease<W>(*this, key, makeWorkspace<W>(chain_, key));
+  }
 
  private:
-  void release(const std::tuple<int, int, int>& key, std::unique_ptr<Data> data) const;
+  template <typename W>
+  void release(const WorkspaceKey& key, std::unique_ptr<W> w) const {
+    constexpr std::size_t kKeepPerKey = 8;  // enough for the threads of a batch call
+    const std::size_t bytes = workspaceBytes(*w);
+    std::lock_guard<std::mutex> lock(pools_->mutex);
+    auto& free = pools_->get<W>()[key];
+    if (free.size() < kKeepPerKey && pools_->bytes + bytes <= memoryLimit()) {
+      pools_->bytes += bytes;
+      free.push_back(std::move(w));
+    }
+  }
 
-  struct Pool {
+  template <typename W>
+  using FreeList = std::map<WorkspaceKey, std::vector<std::unique_ptr<W>>>;
+  struct Pools {
     std::mutex mutex;
-    std::map<std::tuple<int, int, int>, std::vector<std::unique_ptr<Data>>> free;
+    std::tuple<FreeList<Data>, FreeList<TimeData>, FreeList<FkData>> free;
     std::size_t bytes = 0;  // kept within memoryLimit()
+    template <typename W>
+    FreeList<W>& get() {
+      return std::get<FreeList<W>>(free);
+    }
   };
   Chain chain_;
-  std::unique_ptr<Pool> pool_;  // behind a pointer so that PyChain stays movable
+  std::unique_ptr<Pools> pools_;  // behind a pointer so that PyChain stays movable
 };
 
 /// Runs work(data, begin, end) over [0, count) on num_threads threads with the GIL released,
 /// each thread with its own workspace; rethrows the first worker exception afterwards.
-template <typename Work>
+template <typename W = Data, typename Work>
 void runBatch(const PyChain& chain, Frame frame, int order, int body, py::ssize_t count,
               int num_threads, Work&& work) {
-  const int threads = int(std::min<py::ssize_t>(std::max(1, num_threads), std::max<py::ssize_t>(count, 1)));
-  std::vector<PyChain::Lease> leases;
+  const int threads =
+      int(std::min<py::ssize_t>(std::max(1, num_threads), std::max<py::ssize_t>(count, 1)));
+  std::vector<PyChain::Lease<W>> leases;
   leases.reserve(std::size_t(threads));
-  for (int t = 0; t < threads; ++t) leases.push_back(chain.acquire(frame, order, body));
+  for (int t = 0; t < threads; ++t) leases.push_back(chain.acquire<W>(frame, order, body));
   py::gil_scoped_release release;
   if (threads == 1) {
     work(*leases[0], py::ssize_t(0), count);
@@ -150,5 +195,7 @@ void exposeCore(py::module_& m);
 void exposeChain(py::module_& m);
 void exposeKinematics(py::module_& m);
 void exposeDerivatives(py::module_& m);
+void exposeTime(py::module_& m);
+void exposeTaylor(py::module_& m);
 
 }  // namespace screwjet::python

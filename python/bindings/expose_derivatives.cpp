@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // screw_derivatives (compact values + index), its dense export, jacobian_derivative.
+#include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "common.hpp"
@@ -26,11 +28,26 @@ std::string denseShapeText(py::ssize_t batch, int n, int order) {
   return os.str();
 }
 
+// max_bytes argument: None -> the memory limit; else a non-negative int or float byte count.
+std::size_t parseMaxBytes(const py::object& max_bytes) {
+  if (max_bytes.is_none()) return memoryLimit();
+  double bytes = -1;
+  if (!py::isinstance<py::bool_>(max_bytes) &&
+      (PyIndex_Check(max_bytes.ptr()) || PyFloat_Check(max_bytes.ptr()))) {
+    bytes = py::float_(max_bytes).cast<double>();
+  }
+  if (!(bytes >= 0) || !std::isfinite(bytes)) {
+    throw py::value_error("max_bytes: expected None (the memory limit) or a non-negative byte "
+                          "count, got " + std::string(py::repr(max_bytes)));
+  }
+  const long double cap = (long double)std::numeric_limits<std::size_t>::max();
+  return (long double)bytes >= cap ? std::numeric_limits<std::size_t>::max() : std::size_t(bytes);
+}
+
 // Shape (B?, 6, n, ..., n) after checking its size against the limit, before allocating.
 std::vector<py::ssize_t> denseShape(py::ssize_t batch, int n, int order, std::int64_t entries,
                                     const py::object& max_bytes) {
-  const std::size_t limit =
-      max_bytes.is_none() ? memoryLimit() : std::size_t(std::max<long long>(0, max_bytes.cast<long long>()));
+  const std::size_t limit = parseMaxBytes(max_bytes);
   const long double bytes = (long double)denseScalarCount(n, order) * sizeof(double) *
                             (long double)(batch >= 0 ? std::max<py::ssize_t>(batch, 1) : 1);
   if (bytes > (long double)limit) {

@@ -21,4 +21,6 @@ Conventions: screws (w, v), angular first; frames 'spatial' | 'body' | 'hybrid'.
   exposeChain(m);
   exposeKinematics(m);
   exposeDerivatives(m);
+  exposeTime(m);
+  exposeTaylor(m);
 }

@@ -86,11 +86,21 @@ def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(
         prog="screwjet", description="Kinematic report on an embedded robot model."
     )
-    parser.add_argument("command", nargs="?", default="report", choices=["report"])
-    parser.add_argument("robot", nargs="?", default="panda", help="robot model (default: panda)")
+    parser.add_argument("command", nargs="?", default="report", help="'report' (may be omitted)")
+    parser.add_argument("robot", nargs="?", default=None, help="robot model (default: panda)")
     parser.add_argument("--order", type=int, default=4, help="highest derivative order (4)")
     parser.add_argument("--q", type=float, nargs="+", help="joint values (default: ready pose)")
-    return parser.parse_args(argv)
+    args = parser.parse_args(argv)
+    # `screwjet panda`: a single positional that is not a command names the robot.
+    if args.command != "report":
+        if args.robot is not None:
+            parser.error(
+                f"argument command: invalid choice: {args.command!r} (choose from 'report')"
+            )
+        args.command, args.robot = "report", args.command
+    if args.robot is None:
+        args.robot = "panda"
+    return args
 
 
 def main(argv: Sequence[str] | None = None) -> int:

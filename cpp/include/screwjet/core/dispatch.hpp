@@ -10,28 +10,36 @@
 
 namespace screwjet::internal {
 
-template <typename F, int... Orders>
-decltype(auto) withOrderImpl(int order, F&& f, std::integer_sequence<int, Orders...>) {
-  using R = decltype(f(std::integral_constant<int, 1>{}));
+template <int MinOrder, typename F, int... Offsets>
+decltype(auto) withOrderImpl(int order, F&& f, std::integer_sequence<int, Offsets...>) {
+  using R = decltype(f(std::integral_constant<int, MinOrder>{}));
   if constexpr (std::is_void_v<R>) {
-    ((order == Orders + 1 ? (f(std::integral_constant<int, Orders + 1>{}), true) : false) || ...);
+    ((order == MinOrder + Offsets
+          ? (f(std::integral_constant<int, MinOrder + Offsets>{}), true)
+          : false) ||
+     ...);
   } else {
     R result{};
-    ((order == Orders + 1 ? (result = f(std::integral_constant<int, Orders + 1>{}), true)
-                          : false) ||
+    ((order == MinOrder + Offsets
+          ? (result = f(std::integral_constant<int, MinOrder + Offsets>{}), true)
+          : false) ||
      ...);
     return result;
   }
 }
 
-/// \brief Calls f(std::integral_constant<int, order>{}) for order in 1..MaxOrder.
-/// \throws std::invalid_argument when order is outside 1..MaxOrder.
-template <int MaxOrder = kMaxOrder, typename F>
+/// \brief Calls f(std::integral_constant<int, order>{}) for order in MinOrder..MaxOrder: one
+/// comparison per candidate, one instantiation per order.
+/// \throws std::invalid_argument when order is outside MinOrder..MaxOrder.
+template <int MinOrder = 1, int MaxOrder = kMaxOrder, typename F>
 decltype(auto) withOrder(int order, F&& f) {
-  if (order < 1 || order > MaxOrder) {
-    fail("order must be an integer in 1..", MaxOrder, " (SCREWJET_MAX_ORDER); got ", order);
+  static_assert(0 <= MinOrder && MinOrder <= MaxOrder, "empty order range");
+  if (order < MinOrder || order > MaxOrder) {
+    fail("order must be an integer in ", MinOrder, "..", MaxOrder, " (SCREWJET_MAX_ORDER); got ",
+         order);
   }
-  return withOrderImpl(order, std::forward<F>(f), std::make_integer_sequence<int, MaxOrder>{});
+  return withOrderImpl<MinOrder>(order, std::forward<F>(f),
+                                 std::make_integer_sequence<int, MaxOrder - MinOrder + 1>{});
 }
 
 }  // namespace screwjet::internal

@@ -111,6 +111,18 @@ inline void columnRange(Frame frame, int n, int i, int& lo, int& hi) {
   }
 }
 
+/// Calls f(b, column) for every sorted multiset b of size v >= 1 over {0..n-1}, colex order.
+template <typename F>
+void forEachMultiset(int n, int v, F&& f) {
+  SCREWJET_ASSERT(v >= 1 && v <= kMaxOrder);
+  if (n < 1) return;
+  std::array<int, kMaxOrder> b{};
+  std::int64_t column = 0;
+  do {
+    f(static_cast<const int*>(b.data()), column++);
+  } while (nextColex(b.data(), v, 0, n - 1));
+}
+
 /// Calls f(i, b, column) for every order-v entry (v >= 1) in canonical order.
 template <typename F>
 void forEachEntry(Frame frame, int n, int v, F&& f) {

@@ -1,0 +1,206 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// twist_derivatives, point_derivatives, jacobian_time_derivatives: time derivatives of any
+// order along a joint motion (MATH.md §6), batched, GIL released.
+#include "common.hpp"
+#include "conversions.hpp"
+
+namespace screwjet::python {
+
+namespace {
+
+/// Joint-motion derivatives: qs of shape (R, n) or (B, R, n), rows q, q', q'', ...
+struct Motion {
+  Array array;
+  py::ssize_t batch = -1;
+  int rows = 0;
+  py::ssize_t count() const { return batch < 0 ? 1 : batch; }
+  Eigen::Map<const RowMatrixX<double>> sample(py::ssize_t b, int n) const {
+    return {array.data() + b * rows * n, rows, n};
+  }
+};
+
+Motion asMotion(const py::handle& obj, int n, int min_rows, int max_rows, const char* what) {
+  Motion m{asArray(obj, "qs")};
+  const auto& a = m.array;
+  const bool single = a.ndim() == 2 && a.shape(1) == n;
+  const bool batch = a.ndim() == 3 && a.shape(2) == n;
+  if (!single && !batch) {
+    throw py::value_error(std::string("qs: expected shape (") + what + ", " + std::to_string(n) +
+                          ") or (B, " + what + ", " + std::to_string(n) + "), rows q, q', q'', ...; got " +
+                          shapeOf(a));
+  }
+  m.batch = batch ? a.shape(0) : -1;
+  m.rows = int(a.shape(a.ndim() - 2));
+  if (m.rows < min_rows || m.rows > max_rows) {
+    throw py::value_error("qs: expected " + std::string(what) + " rows with " + std::to_string(min_rows) +
+                          " <= rows <= " + std::to_string(max_rows) + " (order up to screwjet.MAX_ORDER = " +
+                          std::to_string(kMaxOrder) + "), got " + std::to_string(m.rows));
+  }
+  requireFinite(a, "qs");
+  return m;
+}
+
+std::vector<py::ssize_t> withBatch(const Motion& m, std::vector<py::ssize_t> tail) {
+  if (m.batch >= 0) tail.insert(tail.begin(), m.batch);
+  return tail;
+}
+
+}  // namespace
+
+void exposeTime(py::module_& m) {
+  m.def(
+      "twist_derivatives",
+      [](const PyChain& c, const py::object& qs_obj, const py::object& frame_obj,
+         const py::object& body_obj, bool all_bodies, int num_threads) {
+        const int n = c.chain().dof();
+        const Motion qs = asMotion(qs_obj, n, 2, kMaxOrder + 2, "k + 2");
+        const Frame frame = parseFrame(frame_obj);
+        const int body = parseBody(body_obj, n);
+        if (all_bodies && body >= 0) {
+          throw py::value_error("twist_derivatives: pass either body= or all_bodies=True, not both");
+        }
+        const int k = qs.rows - 2;
+        py::array_t<double> out(all_bodies ? withBatch(qs, {n, k + 1, 6}) : withBatch(qs, {k + 1, 6}));
+        double* o = out.mutable_data();
+        const py::ssize_t per = py::ssize_t(all_bodies ? n : 1) * (k + 1) * 6;
+        runBatch<TimeData>(c, frame, k, body, qs.count(), checkThreads(num_threads),
+                           [&](TimeData& t, py::ssize_t b0, py::ssize_t b1) {
+          for (py::ssize_t b = b0; b < b1; ++b) {
+            const auto sample = qs.sample(b, n);
+            double* ob = o + per * b;
+            if (!all_bodies) {
+              computeTwistDerivatives(c.chain(), t, sample);
+              Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic>>(ob, 6, k + 1) = t.twists.leftCols(k + 1);
+              continue;
+            }
+            internal::jointScrewsKernel<double>(c.chain(), t.kinematics, sample.row(0).transpose());
+            internal::withOrder<0>(k, [&](auto K) {
+              constexpr int kK = decltype(K)::value;
+              internal::timeRecursion<kK>(t, sample, n);
+              for (int r = 0; r < n; ++r) {
+                const SE3& F = t.kinematics.poses[std::size_t(r)];
+                internal::targetTwists<kK>(t, r, F, F.p);
+                Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic>>(ob + r * (k + 1) * 6, 6, k + 1) =
+                    t.twists.leftCols(k + 1);
+              }
+            });
+          }
+        });
+        return out;
+      },
+      py::arg("chain"), py::arg("qs"), py::arg("frame") = "spatial", py::arg("body") = py::none(),
+      py::arg("all_bodies") = false, py::arg("num_threads") = 1,
+      R"doc(Twist, acceleration, jerk, jounce, ... of the target along a joint motion (MATH.md §6).
+
+Parameters
+----------
+chain : Chain
+qs : (k + 2, n) or (B, k + 2, n) array
+    Rows q, q', q'', ..., q^(k+1) at one instant (k = 0..screwjet.MAX_ORDER).
+frame : {'spatial', 'body', 'hybrid'} or Frame
+    spatial: V^s with hat(V^s) = dC/dt C^-1; body: V^b with hat(V^b) = C^-1 dC/dt;
+    hybrid: (w^s, dp/dt), the target origin's velocity with spatial axes.
+body : int, optional
+    Target body (default: the tip).
+all_bodies : bool
+    Every body at once: the target is body r = 0..n-1 (its own frame and origin).
+
+Returns
+-------
+(k + 1, 6) array, or (n, k + 1, 6) with all_bodies, with a leading B for a batch:
+row m is d^m V / dt^m, (w, v). Only the hybrid rows' linear part is a classical
+(point) velocity, acceleration, jerk; the spatial and body rows' linear parts are not:
+use point_derivatives for the derivatives of a point.
+
+Notes
+-----
+The O(n k^2) forward recursion
+S_i^(m+1) = sum_l C(m, l) [V_{i-1}^(l), S_i^(m-l)],
+V_i^(l) = V_{i-1}^(l) + sum_m C(l, m) S_i^(m) q_i^(l-m+1);
+body: V^b(m) = Ad(C^-1) D^m V^s with D X = X' - [V^s, X]; hybrid:
+V^h(m) = V^s(m) + sum_j C(m, j) N(p^(j)) V^s(m-j).)doc");
+
+  m.def(
+      "point_derivatives",
+      [](const PyChain& c, const py::object& qs_obj, const py::object& point_obj,
+         const py::object& body_obj, int num_threads) {
+        const int n = c.chain().dof();
+        const Motion qs = asMotion(qs_obj, n, 2, kMaxOrder + 2, "k + 2");
+        const int body = parseBody(body_obj, n);
+        const Vector3<double> point = point_obj.is_none() ? Vector3<double>::Zero() : vector3(point_obj, "point");
+        const int k = qs.rows - 2;
+        py::array_t<double> out(withBatch(qs, {k + 2, 3}));
+        double* o = out.mutable_data();
+        runBatch<TimeData>(c, Frame::Hybrid, k, body, qs.count(), checkThreads(num_threads),
+                           [&](TimeData& t, py::ssize_t b0, py::ssize_t b1) {
+          for (py::ssize_t b = b0; b < b1; ++b) {
+            computeTwistDerivatives(c.chain(), t, qs.sample(b, n), point);
+            Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>>(o + b * (k + 2) * 3, 3, k + 2) =
+                t.points.leftCols(k + 2);
+          }
+        });
+        return out;
+      },
+      py::arg("chain"), py::arg("qs"), py::arg("point") = py::none(), py::arg("body") = py::none(),
+      py::arg("num_threads") = 1,
+      R"doc(Classical position, velocity, acceleration, jerk, ... of a point fixed on the target.
+
+Parameters
+----------
+chain : Chain
+qs : (k + 2, n) or (B, k + 2, n) array
+    Rows q, q', ..., q^(k+1).
+point : (3,) array, optional
+    The point in the target's frame (default: its origin).
+body : int, optional
+    Target body (default: the tip).
+
+Returns
+-------
+(k + 2, 3) array (or (B, k + 2, 3)): row m is d^m x / dt^m in spatial coordinates, x the
+point's position: row 1 is its velocity, row 2 its (classical) acceleration, row 3 its
+jerk. These are the linear parts of the hybrid twist derivatives at that point,
+x^(m+1) = v^(m) + sum_j C(m, j) w^(m-j) x x^(j) with V^s = (w, v) (MATH.md §6); they
+differ from the linear parts of the spatial and body twist derivatives.)doc");
+
+  m.def(
+      "jacobian_time_derivatives",
+      [](const PyChain& c, const py::object& qs_obj, const py::object& frame_obj,
+         const py::object& body_obj, int num_threads) {
+        const int n = c.chain().dof();
+        const Motion qs = asMotion(qs_obj, n, 1, kMaxOrder + 1, "k + 1");
+        const Frame frame = parseFrame(frame_obj);
+        const int body = parseBody(body_obj, n);
+        const int k = qs.rows - 1;
+        py::array_t<double> out(withBatch(qs, {k + 1, 6, n}));
+        double* o = out.mutable_data();
+        runBatch<TimeData>(c, frame, k, body, qs.count(), checkThreads(num_threads),
+                           [&](TimeData& t, py::ssize_t b0, py::ssize_t b1) {
+          for (py::ssize_t b = b0; b < b1; ++b) {
+            computeJacobianTimeDerivatives(c.chain(), t, qs.sample(b, n));
+            for (int j = 0; j <= k; ++j) {
+              Eigen::Map<RowMatrixX<double>>(o + (b * (k + 1) + j) * 6 * n, 6, n) = t.jacobian_rates[std::size_t(j)];
+            }
+          }
+        });
+        return out;
+      },
+      py::arg("chain"), py::arg("qs"), py::arg("frame") = "spatial", py::arg("body") = py::none(),
+      py::arg("num_threads") = 1,
+      R"doc(Time derivatives J, J', J'', ... of the target Jacobian along a joint motion.
+
+Parameters
+----------
+chain : Chain
+qs : (k + 1, n) or (B, k + 1, n) array
+    Rows q, q', ..., q^(k).
+frame : {'spatial', 'body', 'hybrid'} or Frame
+body : int, optional
+
+Returns
+-------
+(k + 1, 6, n) array (or (B, ...)): [m] = d^m J / dt^m in the frame; [0] is J, [1] is J'
+(Pinocchio's getFrameJacobianTimeVariation in WORLD, LOCAL, LOCAL_WORLD_ALIGNED).)doc");
+}
+
+}  // namespace screwjet::python
