@@ -55,6 +55,7 @@ from ._core import (
     twist_derivatives,
     vee,
 )
+from .closed_forms import twist_derivatives_closed_form
 
 __all__ = [
     "CPP_VERSION",
@@ -88,5 +89,6 @@ __all__ = [
     "set_memory_limit",
     "skew",
     "twist_derivatives",
+    "twist_derivatives_closed_form",
     "vee",
 ]
