@@ -52,6 +52,21 @@ PANDA_LIMITS = np.array(
 PANDA_READY = np.array([0.0, -np.pi / 4, 0.0, -3 * np.pi / 4, 0.0, np.pi / 2, np.pi / 4])
 
 
+#: Universal Robots UR5, standard DH rows (theta_offset, d, a, alpha), metres and radians,
+#: as published by Universal Robots ("DH parameters for calculations of kinematics and
+#: dynamics").
+UR5_DH = np.array(
+    [
+        [0.0, 0.089159, 0.0, np.pi / 2],
+        [0.0, 0.0, -0.425, 0.0],
+        [0.0, 0.0, -0.39225, 0.0],
+        [0.0, 0.10915, 0.0, np.pi / 2],
+        [0.0, 0.09465, 0.0, -np.pi / 2],
+        [0.0, 0.0823, 0.0, 0.0],
+    ]
+)
+
+
 def panda() -> Chain:
     """Franka Emika Panda arm (7 revolute joints), tip at the flange.
 
@@ -64,4 +79,15 @@ def panda() -> Chain:
     return Chain.from_dh(PANDA_DH, convention="modified", tip=PANDA_FLANGE)
 
 
-__all__ = ["PANDA_DH", "PANDA_FLANGE", "PANDA_LIMITS", "PANDA_READY", "panda"]
+def ur5() -> Chain:
+    """Universal Robots UR5 (6 revolute joints), tip at the tool flange (DH frame 6).
+
+    Returns
+    -------
+    Chain
+        Built from :data:`UR5_DH` (standard convention).
+    """
+    return Chain.from_dh(UR5_DH, convention="standard")
+
+
+__all__ = ["PANDA_DH", "PANDA_FLANGE", "PANDA_LIMITS", "PANDA_READY", "UR5_DH", "panda", "ur5"]
