@@ -20,6 +20,10 @@ ROBOTS: dict[str, tuple[Callable[[], _core.Chain], np.ndarray]] = {
 }
 
 
+#: The finite-difference check uses dense tensors; it is skipped above this size per tensor.
+FD_CHECK_BYTES = 64 * 2**20
+
+
 class CliError(Exception):
     """An error reported as one line on stderr with exit status 2."""
 
@@ -74,11 +78,12 @@ def report(robot: str, q: np.ndarray | None, max_order: int) -> str:
     lines.append(f"{'order':>5} {'spatial':>9} {'body':>9} {'hybrid':>9}   fd gap (s/b/h)")
     for v in range(1, max_order + 1):
         counts = [_core.entry_count(chain.dof, v, f) for f in ("spatial", "body", "hybrid")]
-        gaps = [finite_difference_check(chain, q, v, f) for f in ("spatial", "body", "hybrid")]
-        lines.append(
-            f"{v:>5} {counts[0]:>9} {counts[1]:>9} {counts[2]:>9}   "
-            + " ".join(f"{g:.1e}" for g in gaps)
-        )
+        if 8 * 6 * chain.dof ** (v + 1) <= FD_CHECK_BYTES:
+            gaps = [finite_difference_check(chain, q, v, f) for f in ("spatial", "body", "hybrid")]
+            check = " ".join(f"{g:.1e}" for g in gaps)
+        else:
+            check = "(dense tensor too large for the check)"
+        lines.append(f"{v:>5} {counts[0]:>9} {counts[1]:>9} {counts[2]:>9}   {check}")
     return "\n".join(lines)
 
 

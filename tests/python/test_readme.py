@@ -13,4 +13,4 @@ def test_readme_examples_run():
     assert len(blocks) >= 5
     namespace: dict = {}
     for block in blocks:
-        exec(compile(block, str(README), "exec"), namespace)
+        exec(compile(block, str(README), "exec"), namespace)  # noqa: S102 (our own README)

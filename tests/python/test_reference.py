@@ -31,7 +31,7 @@ def chain_and_q(seed, n, kinds=None):
 
 def targets(n):
     """body=None plus a couple of bodies r (first, middle, last)."""
-    return [None] + sorted({0, n // 2, n - 1})
+    return [None, *sorted({0, n // 2, n - 1})]
 
 
 def target_pose(Y, home, A, q, body):
@@ -68,7 +68,9 @@ def test_skew_hat_vee_adjoint_inv():
 def test_random_chain_properties():
     rng = np.random.default_rng(2)
     Y, home, A, kinds = ref.random_chain(rng, 30)
-    assert Y.shape == (6, 30) and home.shape == (4, 4) and A.shape == (30, 4, 4)
+    assert Y.shape == (6, 30)
+    assert home.shape == (4, 4)
+    assert A.shape == (30, 4, 4)
     assert set(kinds) == set(KINDS)
     for j, kind in enumerate(kinds):
         w, v = Y[:3, j], Y[3:, j]
@@ -300,7 +302,7 @@ def test_single_multiset_matches_dense(frame):
         D = ref.screw_derivative_dense(Y, home, q, 3, frame, A=A, body=body)
         for ms in [(0, 1, 3), (3, 1, 0), (2, 2, 2), (0, 0, 3)]:
             got = ref.screw_derivative(Y, home, q, ms, frame, A=A, body=body)
-            np.testing.assert_allclose(got, D[(slice(None), slice(None)) + ms], atol=1e-13)
+            np.testing.assert_allclose(got, D[(slice(None), slice(None), *ms)], atol=1e-13)
 
 
 @pytest.mark.parametrize("frame", ref.FRAMES)
@@ -309,7 +311,7 @@ def test_dense_symmetry(frame):
     for order in (2, 3, 4):
         D = ref.screw_derivative_dense(Y, home, q, order, frame, A=A)
         for perm in itertools.permutations(range(order)):
-            axes = (0, 1) + tuple(2 + p for p in perm)
+            axes = (0, 1, *tuple(2 + p for p in perm))
             np.testing.assert_array_equal(np.transpose(D, axes), D)
 
 
@@ -324,7 +326,7 @@ def test_zero_patterns():
                 Dh = ref.screw_derivative_dense(Y, home, q, order, "hybrid", A=A, body=body)
                 for i in range(n):
                     for a in itertools.product(range(n), repeat=order):
-                        idx = (slice(None), i) + a
+                        idx = (slice(None), i, *a)
                         if i > m:
                             for D in (Ds, Db, Dh):
                                 np.testing.assert_array_equal(D[idx], 0.0)
@@ -386,7 +388,7 @@ def test_high_order_small_chain():
         D6 = ref.screw_derivative_dense(Y, home, q, 6, frame, A=A)
         assert D6.shape == (6, 3) + (3,) * 6
         for perm in [(1, 0, 2, 3, 4, 5), (5, 4, 3, 2, 1, 0), (2, 3, 4, 5, 0, 1)]:
-            np.testing.assert_array_equal(np.transpose(D6, (0, 1) + tuple(2 + p for p in perm)), D6)
+            np.testing.assert_array_equal(np.transpose(D6, (0, 1, *tuple(2 + p for p in perm))), D6)
         for j in range(3):
             fd = ref.finite_difference(
                 lambda x, fr=frame: ref.screw_derivative_dense(Y, home, x, 5, fr, A=A), q, j, H
