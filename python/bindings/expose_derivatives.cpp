@@ -99,7 +99,7 @@ struct ScrewDerivatives {
     const py::ssize_t count = batch >= 0 ? batch : 1;
     py::gil_scoped_release release;
     for (py::ssize_t b = 0; b < count; ++b) {
-      writeDense(Eigen::Map<const Matrix6X<double>>(src + 6 * m * b, 6, m), frame, active, dof,
+      writeDense(Eigen::Map<const Block6<double>>(src + 6 * m * b, 6, m), frame, active, dof,
                  order, dst + per * std::size_t(b));
     }
     return out;
@@ -154,15 +154,11 @@ pattern. Its size is checked first: above max_bytes (default screwjet.get_memory
         const int active = body < 0 ? n : body + 1;
         const std::int64_t mcols = internal::entryCount(active, order, frame);
         const py::ssize_t m6 = 6 * py::ssize_t(mcols);
-        // Column-major per sample (strides 8, 48): each sample is one Matrix6X, copied whole.
+        // C order: the component-major blocks are copied whole.
         std::vector<py::ssize_t> shape{6, py::ssize_t(mcols)};
-        std::vector<py::ssize_t> strides{8, 48};
-        if (q.batch >= 0) {
-          shape.insert(shape.begin(), q.batch);
-          strides.insert(strides.begin(), 8 * m6);
-        }
+        if (q.batch >= 0) shape.insert(shape.begin(), q.batch);
         checkWorkspace(active, order, frame, (long double)m6 * 8 * (long double)q.count());
-        py::array_t<double> values(shape, strides);
+        py::array_t<double> values(shape);
         double* o = values.mutable_data();
         runBatch(c, frame, order, body, q.count(), checkThreads(num_threads),
                  [&](Data& d, py::ssize_t b0, py::ssize_t b1) {

@@ -24,7 +24,7 @@ void exposeKinematics(py::module_& m) {
         runBatch(c, Frame::Spatial, 0, -1, q.count(), checkThreads(num_threads),
                  [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
                    for (py::ssize_t b = b0; b < b1; ++b) {
-                     internal::forwardKinematicsKernel<double>(
+                     internal::jointPosesKernel<double>(
                          c.chain(), d, Eigen::Map<const Eigen::VectorXd>(q.row(b), d.num_joints));
                      storePose(d.target, o + 16 * b);
                    }

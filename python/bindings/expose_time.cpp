@@ -74,6 +74,7 @@ void exposeTime(py::module_& m) {
               continue;
             }
             internal::jointScrewsKernel<double>(c.chain(), t.kinematics, sample.row(0).transpose());
+            internal::bodyPosesKernel<double>(c.chain(), t.kinematics);
             internal::withOrder<0>(k, [&](auto K) {
               constexpr int kK = decltype(K)::value;
               internal::timeRecursion<kK>(t, sample, n);

@@ -56,14 +56,23 @@ from ._core import (
     vee,
 )
 from .closed_forms import twist_derivatives_closed_form
+from .loops import CompatibilityCondition, LocalMobility, Loop, local_mobility
+from .motion_spaces import LieClosure, MotionSpace, lie_closure, motion_space
+from .singularity import SingularityEscape, singularity_escape
 
 __all__ = [
     "CPP_VERSION",
     "MAX_ORDER",
     "Chain",
+    "CompatibilityCondition",
     "FkDerivatives",
     "Frame",
+    "LieClosure",
+    "LocalMobility",
+    "Loop",
+    "MotionSpace",
     "ScrewDerivatives",
+    "SingularityEscape",
     "__version__",
     "ad_matrix",
     "adjoint_matrix",
@@ -81,12 +90,16 @@ __all__ = [
     "jacobian_derivative",
     "jacobian_time_derivatives",
     "lie_bracket",
+    "lie_closure",
+    "local_mobility",
     "models",
+    "motion_space",
     "point_derivatives",
     "screw_derivatives",
     "screw_taylor",
     "se3_inverse",
     "set_memory_limit",
+    "singularity_escape",
     "skew",
     "twist_derivatives",
     "twist_derivatives_closed_form",

@@ -45,11 +45,13 @@ def allowed(frame, i, b, active):
 
 
 def expected_rows(frame, active, order):
-    """Canonical rows: i ascending, then colex order of the sorted multiset b."""
+    """Canonical rows: i ascending, then the sorted multiset b in lexicographic order (spatial)
+    or colex order, comparing the largest index first (body, hybrid)."""
     rows = []
     for i in range(active):
         multisets = itertools.combinations_with_replacement(range(active), order)
-        for b in sorted(multisets, key=lambda b: b[::-1]):
+        key = (lambda b: b) if frame == "spatial" else (lambda b: b[::-1])
+        for b in sorted(multisets, key=key):
             if allowed(frame, i, b, active):
                 rows.append((i, *b))
     return np.array(rows, dtype=np.int64).reshape(len(rows), order + 1)
@@ -413,7 +415,7 @@ class TestHandChecked:
         np.testing.assert_allclose(d1.values, expected, rtol=0, atol=1e-15)
 
         d2 = sj.screw_derivatives(chain, self.q, 2)
-        # spatial rows: (i; b) with b_2 < i, i ascending, then colex b: (0,0) < (0,1) < (1,1)
+        # spatial rows: (i; b) with b_2 < i, i ascending, then lex b: (0,0) < (0,1) < (1,1)
         np.testing.assert_array_equal(d2.index, [[1, 0, 0], [2, 0, 0], [2, 0, 1], [2, 1, 1]])
         expected = np.stack(
             [

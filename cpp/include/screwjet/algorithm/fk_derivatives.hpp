@@ -166,7 +166,7 @@ void screwTaylor(const ChainTpl<S>& chain,
   }
   out = data.screws;
   for (int v = 1; v <= order; ++v) {
-    const Matrix6X<S>& block = data.derivatives[std::size_t(v)];
+    const Block6<S>& block = data.derivatives[std::size_t(v)];
     internal::forEachEntry(data.frame, data.active_joints, v, [&](int i, const int* b, std::int64_t c) {
       S weight = S(1);
       int run = 0;

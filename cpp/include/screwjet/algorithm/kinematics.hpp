@@ -10,31 +10,59 @@ namespace screwjet {
 
 namespace internal {
 
-// Body-fixed recursion C_r = C_{r-1} B_r exp(X_r q_r): one closed-form exponential per joint.
+// Joint frames K_r = C_r G_r: K_r = K_{r-1} (G_{r-1}^-1 B_r G_r) Z_r(q_r), with Z_r a rotation
+// about z (plus h q along z for a helical joint) or a translation along z. In joint frame r the
+// spatial screw is read off directly: S_r = Ad(K_r) (e_z, h e_z) = (z_r, p_r x z_r + h z_r).
+template <typename S>
+void jointPosesKernel(const ChainTpl<S>& chain,
+                      DataTpl<S>& data,
+                      const Eigen::Ref<const VectorX<S>>& q) {
+  const int n = chain.dof();
+  for (int r = 0; r < n; ++r) {
+    SE3Tpl<S>& K = data.joint_poses[std::size_t(r)];
+    K = r == 0 ? chain.jointOffset(0) : data.joint_poses[std::size_t(r) - 1] * chain.jointOffset(r);
+    const S t = q(r);
+    const auto z = K.R.col(2);
+    if (chain.isPrismatic(r)) {
+      K.p += t * z;
+      data.spatial_screws.col(r) << Vector3<S>::Zero(), z;
+      continue;
+    }
+    const S c = std::cos(t), s = std::sin(t);
+    const Vector3<S> x = K.R.col(0), y = K.R.col(1);
+    K.R.col(0) = c * x + s * y;
+    K.R.col(1) = c * y - s * x;
+    const S h = chain.pitch(r);
+    if (h != S(0)) K.p += (h * t) * z;
+    data.spatial_screws.col(r) << z, K.p.cross(z) + h * z;
+  }
+  data.target = data.body < 0 ? data.joint_poses.back() * chain.tipFromJointFrame()
+                              : data.joint_poses[std::size_t(data.body)] *
+                                    chain.jointFrame(data.body).inverse();
+}
+
+// Body poses C_r = K_r G_r^-1 of every body, from the joint poses.
+template <typename S>
+void bodyPosesKernel(const ChainTpl<S>& chain, DataTpl<S>& data) {
+  for (int r = 0; r < chain.dof(); ++r) {
+    data.poses[std::size_t(r)] = data.joint_poses[std::size_t(r)] * chain.jointFrame(r).inverse();
+  }
+}
+
 template <typename S>
 void forwardKinematicsKernel(const ChainTpl<S>& chain,
                              DataTpl<S>& data,
                              const Eigen::Ref<const VectorX<S>>& q) {
-  const int n = chain.dof();
-  for (int r = 0; r < n; ++r) {
-    const SE3Tpl<S> joint = expScrew(chain.bodyScrews().col(r), q(r), chain.isPrismatic(r));
-    const SE3Tpl<S> parent =
-        r == 0 ? chain.relativePlacement(0) : data.poses[std::size_t(r) - 1] * chain.relativePlacement(r);
-    data.poses[std::size_t(r)] = parent * joint;
-  }
-  data.target = data.body < 0 ? data.poses.back() * chain.tip() : data.poses[std::size_t(data.body)];
+  jointPosesKernel(chain, data, q);
+  bodyPosesKernel(chain, data);
 }
 
-// S_i = Ad(C_i) X_i, then the target frame: body Ad(F^-1) S_i, hybrid (w_i, v_i + w_i x p).
+// S_i, then the target frame: body Ad(F^-1) S_i, hybrid (w_i, v_i + w_i x p).
 template <typename S>
 void jointScrewsKernel(const ChainTpl<S>& chain,
                        DataTpl<S>& data,
                        const Eigen::Ref<const VectorX<S>>& q) {
-  forwardKinematicsKernel(chain, data, q);
-  const int n = chain.dof();
-  for (int i = 0; i < n; ++i) {
-    data.spatial_screws.col(i) = data.poses[std::size_t(i)].actScrew(chain.bodyScrews().col(i));
-  }
+  jointPosesKernel(chain, data, q);
   const int na = data.active_joints;
   switch (data.frame) {
     case Frame::Spatial:
@@ -51,6 +79,9 @@ void jointScrewsKernel(const ChainTpl<S>& chain,
       }
       break;
   }
+  // The component-major order-0 blocks the derivative kernels stream through.
+  if (!data.derivatives.empty()) data.derivatives[0] = data.screws;
+  if (!data.spatial_derivatives.empty()) data.spatial_derivatives[0] = data.spatial_screws;
 }
 
 }  // namespace internal
@@ -68,7 +99,8 @@ void forwardKinematics(const ChainTpl<S>& chain,
   internal::forwardKinematicsKernel<S>(chain, data, q);
 }
 
-/// \brief Fills data.spatial_screws with S_i(q) = Ad(C_i) X_i and data.screws with the joint
+/// \brief Fills data.spatial_screws with S_i(q) = Ad(C_i) X_i, data.target, data.joint_poses,
+/// and data.screws with the joint
 /// screws in data.frame: spatial S_i, body J_i = Ad(F^-1) S_i, or hybrid
 /// H_i = [[I, 0], [-skew(p), I]] S_i, F = (R, p) the target pose (MATH.md §3).
 /// Columns i >= data.active_joints of data.screws stay zero.

@@ -16,29 +16,60 @@ namespace screwjet {
 
 namespace internal {
 
-// Spatial step: D_v(i; b_1, b_2..b_v) = [S_b1, D_{v-1}(i; b_2..b_v)] (MATH.md §4).
-template <typename S>
-void spatialStep(const OrderLayout& L,
-                 const Matrix6X<S>& screws,
-                 const Matrix6X<S>& previous,
-                 Matrix6X<S>& block) {
-  const std::int32_t* parent = L.parent.data();
-  const std::int32_t* joint = L.joint.data();
-  for (std::int64_t c = 0; c < L.size; ++c) {
-    block.col(c) = lieBracket(screws.col(joint[c]), previous.col(parent[c]));
+// out[:, t] = [a, B[:, t]] (FixedFirst) or [B[:, t], a], t = 0..length-1, for a fixed screw a
+// and a component-major stream B (row stride bs) into a component-major out (row stride os).
+// Six input and six output streams with a broadcast: the loop vectorises.
+template <bool FixedFirst, typename S>
+inline void bracketStream(const S (&a)[6],
+                          const S* __restrict B,
+                          std::ptrdiff_t bs,
+                          S* __restrict out,
+                          std::ptrdiff_t os,
+                          std::ptrdiff_t length) {
+  const S* __restrict y0 = B;
+  const S* __restrict y1 = B + bs;
+  const S* __restrict y2 = B + 2 * bs;
+  const S* __restrict y3 = B + 3 * bs;
+  const S* __restrict y4 = B + 4 * bs;
+  const S* __restrict y5 = B + 5 * bs;
+  S* __restrict o0 = out;
+  S* __restrict o1 = out + os;
+  S* __restrict o2 = out + 2 * os;
+  S* __restrict o3 = out + 3 * os;
+  S* __restrict o4 = out + 4 * os;
+  S* __restrict o5 = out + 5 * os;
+  const S sign = FixedFirst ? S(1) : S(-1);  // [y, a] = -[a, y]
+  const S a0 = sign * a[0], a1 = sign * a[1], a2 = sign * a[2];
+  const S a3 = sign * a[3], a4 = sign * a[4], a5 = sign * a[5];
+  for (std::ptrdiff_t t = 0; t < length; ++t) {
+    o0[t] = a1 * y2[t] - a2 * y1[t];
+    o1[t] = a2 * y0[t] - a0 * y2[t];
+    o2[t] = a0 * y1[t] - a1 * y0[t];
+    o3[t] = a1 * y5[t] - a2 * y4[t] + a4 * y2[t] - a5 * y1[t];
+    o4[t] = a2 * y3[t] - a0 * y5[t] + a5 * y0[t] - a3 * y2[t];
+    o5[t] = a0 * y4[t] - a1 * y3[t] + a3 * y1[t] - a4 * y0[t];
   }
 }
 
-// Body step: D_v(i; b_1..b_{v-1}, b_v) = [D_{v-1}(i; b_1..b_{v-1}), J_bv] (MATH.md §4).
-template <typename S>
-void bodyStep(const OrderLayout& L,
-              const Matrix6X<S>& screws,
-              const Matrix6X<S>& previous,
-              Matrix6X<S>& block) {
-  const std::int32_t* parent = L.parent.data();
-  const std::int32_t* joint = L.joint.data();
-  for (std::int64_t c = 0; c < L.size; ++c) {
-    block.col(c) = lieBracket(previous.col(parent[c]), screws.col(joint[c]));
+// One order of the spatial or body recursion over its runs (multiset.hpp):
+// spatial D_v(i; b_1, b') = [S_b1, D_{v-1}(i; b')], body D_v(i; b', b_v) = [D_{v-1}(i; b'), J_bv]
+// (MATH.md §4). `screws` is the order-0 block (component-major), `previous` order v - 1.
+template <bool Spatial, typename S>
+void recursionStep(const OrderLayout& L,
+                   const Block6<S>& screws,
+                   const Block6<S>& previous,
+                   Block6<S>& block) {
+  const std::ptrdiff_t ns = screws.cols(), np = previous.cols(), nb = block.cols();
+  for (const Run& r : L.runs) {
+    S a[6];
+    if (L.order == 1) {  // the fixed entry is joint screw r.parent, the stream the screws
+      for (int k = 0; k < 6; ++k) a[k] = screws(k, r.parent);
+      bracketStream<!Spatial>(a, screws.data() + r.joint, ns, block.data() + r.child, nb, r.length);
+    } else {  // the fixed screw is that of joint r.joint, the stream the entries of order v - 1
+      for (int k = 0; k < 6; ++k) a[k] = screws(k, r.joint);
+      bracketStream<Spatial>(a, previous.data() + r.parent, np, block.data() + r.child, nb,
+                             r.length);
+    }
   }
 }
 
@@ -72,7 +103,7 @@ void hybridStep(DataTpl<S>& d) {
   constexpr int v = Order;
   const BinomialTable& C = d.binomials;
   const int na = d.active_joints;
-  Matrix6X<S>& out = d.derivatives[v];
+  Block6<S>& out = d.derivatives[v];
   std::array<int, v> a{}, u{}, count{}, chosen{}, rest{}, part{};
   std::int64_t col = 0;
   for (int i = 0; i < na; ++i) {
@@ -92,7 +123,7 @@ void hybridStep(DataTpl<S>& d) {
       Vector3<S> ang = Vector3<S>::Zero();
       Vector3<S> lin = Vector3<S>::Zero();
       if (a[v - 1] < i) {
-        const auto D = d.spatial_derivatives[v].col(C(i + v - 1, v + 1) + colexRank(a.data(), v, 0, C));
+        const auto D = d.spatial_derivatives[v].col(C(i + v - 1, v + 1) + lexRank(a.data(), v, i - 1, C));
         ang = D.template head<3>();
         lin = D.template tail<3>();
       }
@@ -108,7 +139,7 @@ void hybridStep(DataTpl<S>& d) {
         const Vector3<S> w_rest =
             nr == 0 ? Vector3<S>(w_i)
                     : Vector3<S>(d.spatial_derivatives[nr]
-                                     .col(C(i + nr - 1, nr + 1) + colexRank(rest.data(), nr, 0, C))
+                                     .col(C(i + nr - 1, nr + 1) + lexRank(rest.data(), nr, i - 1, C))
                                      .template head<3>());
         const auto p_part = d.point_derivatives[ng].col(ng == 0 ? 0 : colexRank(part.data(), ng, 0, C));
         lin += coef * w_rest.cross(p_part);
@@ -123,7 +154,10 @@ void hybridStep(DataTpl<S>& d) {
         }
         if (k == K) break;
       }
-      out.col(col) << ang, lin;
+      // Fixed-size halves, not a comma initializer: GCC 12 -Warray-bounds misreads the packet
+      // path of `col << ang, lin` for float (a false positive that breaks -Werror builds).
+      out.col(col).template head<3>() = ang;
+      out.col(col).template tail<3>() = lin;
       ++col;
     } while (nextColex(a.data(), v, 0, na - 1));
   }
@@ -137,17 +171,15 @@ void derivativesUpTo(DataTpl<S>& d) {
   const OrderLayout& L = d.layouts[Order];
   switch (d.frame) {
     case Frame::Spatial:
-      spatialStep(L, d.spatial_screws, Order == 1 ? d.spatial_screws : d.derivatives[Order - 1],
-                  d.derivatives[Order]);
+      recursionStep<true>(L, d.derivatives[0], d.derivatives[Order - 1], d.derivatives[Order]);
       break;
     case Frame::Body:
-      bodyStep(L, d.screws, Order == 1 ? d.screws : d.derivatives[Order - 1], d.derivatives[Order]);
+      recursionStep<false>(L, d.derivatives[0], d.derivatives[Order - 1], d.derivatives[Order]);
       break;
     case Frame::Hybrid:
       if constexpr (Order == 1) d.point_derivatives[0].col(0) = d.target.p;
-      spatialStep(L, d.spatial_screws,
-                  Order == 1 ? d.spatial_screws : d.spatial_derivatives[Order - 1],
-                  d.spatial_derivatives[Order]);
+      recursionStep<true>(L, d.spatial_derivatives[0], d.spatial_derivatives[Order - 1],
+                          d.spatial_derivatives[Order]);
       pointStep<Order>(d);
       hybridStep<Order>(d);
       break;
@@ -162,7 +194,8 @@ void derivativesUpTo(DataTpl<S>& d) {
 /// Spatial: d^v S_i / dq_b1..dq_bv = [S_b1, [S_b2, ... [S_bv, S_i]]] for b_v < i, else 0.
 /// Body:    d^v J_i / dq_b1..dq_bv = [[[J_i, J_b1], J_b2], ... J_bv] for b_1 > i, else 0.
 /// Hybrid:  the Leibniz rule over H_i = S_i + N(p) S_i (MATH.md §4).
-/// Column c of derivatives[v] is the entry (i; b_1..b_v) listed by derivativeIndex().
+/// Column c of derivatives[v] is the entry (i; b_1..b_v) listed by derivativeIndex(): spatial
+/// blocks in lexicographic order of b, body and hybrid blocks in colex order (multiset.hpp).
 /// \tparam Order  highest order, 1..kMaxOrder; at most data.max_order.
 /// \throws std::invalid_argument for a q of the wrong size or not finite, or Order too high.
 /// \note no heap allocation: each entry costs one Lie bracket (spatial, body).
@@ -211,7 +244,7 @@ inline DerivativeIndex derivativeIndex(Frame frame, int n, int v) {
 /// An owning set of order-v derivatives: values (6 x m) and their index rows (m x (v + 1)).
 template <typename S>
 struct ScrewDerivativesTpl {
-  Matrix6X<S> values;
+  Block6<S> values;
   DerivativeIndex index;
   int order = 0;
   int dof = 0;

@@ -2,14 +2,20 @@
 // Combinatorics of derivative multi-indices: counts, colex ranks, enumeration, parent tables.
 //
 // An order-v derivative of joint screw i is indexed by a sorted multiset b_1 <= ... <= b_v of
-// joint indices (MATH.md §4). Entries are stored in a canonical order: i ascending, then the
-// colexicographic order of b (compare the largest index first). Colex order makes the
-// multisets drawn from {0..i-1} a prefix, so spatial ranks need no table.
+// joint indices (MATH.md §4). Entries are stored in a canonical order: i ascending, then b in
+// the order the recursion produces it. The spatial recursion prepends the smallest index
+// (D_v(i; b_1, b') = [S_b1, D_{v-1}(i; b')]), so spatial blocks are in lexicographic order:
+// for fixed (i, b_1) the parents b' with b'_1 >= b_1 are a contiguous suffix. The body
+// recursion appends the largest index, so body (and hybrid) blocks are in colexicographic
+// order (compare the largest index first): for fixed (i, b_v) the parents are a prefix.
+// Either way every order is a list of runs "one fixed screw bracketed with a contiguous
+// range", which the kernels stream through.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "screwjet/config.hpp"
@@ -92,6 +98,27 @@ inline bool nextColex(int* b, int v, int lo, int hi) {
   return false;
 }
 
+/// Steps b[0..v) to the next sorted multiset with values in [lo, hi] in lexicographic order.
+/// Returns false after the last one.
+inline bool nextLex(int* b, int v, int hi) {
+  for (int k = v - 1; k >= 0; --k) {
+    if (b[k] < hi) {
+      const int value = b[k] + 1;
+      for (int j = k; j < v; ++j) b[j] = value;
+      return true;
+    }
+  }
+  return false;
+}
+
+/// Lexicographic rank of the sorted multiset b[0..v) among those with values in [0, hi]:
+/// mirroring x -> hi - x reverses lex order into colex order.
+inline std::int64_t lexRank(const int* b, int v, int hi, const BinomialTable& C) {
+  std::array<int, kMaxOrder> mirror{};
+  for (int k = 0; k < v; ++k) mirror[std::size_t(k)] = hi - b[v - 1 - k];
+  return C(hi + v, v) - 1 - colexRank(mirror.data(), v, 0, C);
+}
+
 /// The range of joint values the multisets of column i are drawn from, in a frame:
 /// spatial [0, i - 1] (b_v < i), body [i + 1, n - 1] (b_1 > i), hybrid [0, n - 1].
 inline void columnRange(Frame frame, int n, int i, int& lo, int& hi) {
@@ -134,20 +161,36 @@ void forEachEntry(Frame frame, int n, int v, F&& f) {
     columnRange(frame, n, i, lo, hi);
     if (hi < lo) continue;
     for (int k = 0; k < v; ++k) b[std::size_t(k)] = lo;
-    do {
-      f(i, b.data(), column++);
-    } while (nextColex(b.data(), v, lo, hi));
+    if (frame == Frame::Spatial) {
+      do {
+        f(i, static_cast<const int*>(b.data()), column++);
+      } while (nextLex(b.data(), v, hi));
+    } else {
+      do {
+        f(i, static_cast<const int*>(b.data()), column++);
+      } while (nextColex(b.data(), v, lo, hi));
+    }
   }
 }
 
-/// Per-order recursion tables (MATH.md §4 "Recursion on the order"): column c of order v is
-/// one bracket of column parent[c] of order v - 1 (order 0: the joint screw) with the screw
-/// of joint joint[c]. Spatial peels the smallest index (outermost bracket), body the largest.
+/// A run of the recursion (MATH.md §4 "Recursion on the order"): `length` consecutive
+/// columns of order v starting at `child`, each one bracket of a screw with an entry of order
+/// v - 1. Order 1: the fixed entry is joint screw `parent` and the screws are those of joints
+/// joint, joint + 1, ...; order >= 2: the fixed screw is that of joint `joint` and the
+/// entries are columns parent, parent + 1, ... of order v - 1. Spatial brackets put the screw
+/// first ([S_b, D]), body last ([D, J_b]).
+struct Run {
+  std::int32_t child;
+  std::int32_t parent;
+  std::int32_t joint;
+  std::int32_t length;
+};
+
+/// The runs of one order.
 struct OrderLayout {
   int order = 0;
   std::int64_t size = 0;
-  std::vector<std::int32_t> parent;
-  std::vector<std::int32_t> joint;
+  std::vector<Run> runs;
 };
 
 /// Offsets of the first column of each joint i in the order-v block, for i = 0..n.
@@ -161,27 +204,56 @@ inline std::vector<std::int64_t> columnOffsets(Frame frame, int n, int v) {
   return off;
 }
 
-/// Builds the parent/joint tables of order v >= 1 for the spatial or body frame.
-inline OrderLayout buildLayout(Frame frame, int n, int v, const BinomialTable& C) {
+/// Builds the runs of order v >= 1 for the spatial or body frame.
+inline OrderLayout buildLayout(Frame frame, int n, int v) {
   SCREWJET_ASSERT(frame != Frame::Hybrid && v >= 1);
   OrderLayout L;
   L.order = v;
   L.size = entryCount(n, v, frame);
-  L.parent.resize(std::size_t(L.size));
-  L.joint.resize(std::size_t(L.size));
   const std::vector<std::int64_t> prev = columnOffsets(frame, n, v - 1);
-  forEachEntry(frame, n, v, [&](int i, const int* b, std::int64_t c) {
-    std::int64_t parent = 0;
-    if (frame == Frame::Spatial) {
-      L.joint[std::size_t(c)] = b[0];
-      parent = (v == 1) ? i : prev[std::size_t(i)] + colexRank(b + 1, v - 1, 0, C);
-    } else {
-      L.joint[std::size_t(c)] = b[v - 1];
-      parent = (v == 1) ? i : prev[std::size_t(i)] + colexRank(b, v - 1, i + 1, C);
+  std::int64_t child = 0;
+  auto add = [&](std::int64_t parent, int joint, std::int64_t length) {
+    if (length <= 0) return;
+    L.runs.push_back(Run{std::int32_t(child), std::int32_t(parent), joint, std::int32_t(length)});
+    child += length;
+  };
+  for (int i = 0; i < n; ++i) {
+    if (v == 1) {  // spatial [S_b, S_i] for b < i; body [J_i, J_b] for b > i
+      if (frame == Frame::Spatial) {
+        add(i, 0, i);
+      } else {
+        add(i, i + 1, n - 1 - i);
+      }
+      continue;
     }
-    L.parent[std::size_t(c)] = static_cast<std::int32_t>(parent);
-  });
+    const std::int64_t first = prev[std::size_t(i)];
+    if (frame == Frame::Spatial) {
+      // (i; b_1, b'): b' ranges over the lex suffix of multisets of {b_1..i-1}.
+      const std::int64_t all = multisetCount(i, v - 1);
+      for (int b1 = 0; b1 < i; ++b1) {
+        const std::int64_t length = multisetCount(i - b1, v - 1);
+        add(first + all - length, b1, length);
+      }
+    } else {
+      // (i; b', b_v): b' ranges over the colex prefix of multisets of {i+1..b_v}.
+      for (int bv = i + 1; bv < n; ++bv) add(first, bv, multisetCount(bv - i, v - 1));
+    }
+  }
+  SCREWJET_ASSERT(child == L.size);
   return L;
+}
+
+/// Per-column (parent, joint) of a layout, for tests and diagnostics. \note allocates.
+inline std::vector<std::pair<std::int64_t, int>> entryParents(const OrderLayout& L) {
+  std::vector<std::pair<std::int64_t, int>> out(std::size_t(L.size));
+  for (const Run& r : L.runs) {
+    for (std::int32_t t = 0; t < r.length; ++t) {
+      out[std::size_t(r.child + t)] =
+          L.order == 1 ? std::pair<std::int64_t, int>(r.parent, r.joint + t)
+                       : std::pair<std::int64_t, int>(r.parent + t, r.joint);
+    }
+  }
+  return out;
 }
 
 }  // namespace screwjet::internal

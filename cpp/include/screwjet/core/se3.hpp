@@ -53,6 +53,22 @@ Vector6<typename D1::Scalar> lieBracket(const Eigen::MatrixBase<D1>& X1,
   return Y;
 }
 
+namespace internal {
+
+/// out = [x, y] on raw (w, v) 6-vectors; the hot loop of every derivative order. out must not
+/// alias x or y.
+template <typename S>
+inline void bracketInto(const S* x, const S* y, S* out) {
+  out[0] = x[1] * y[2] - x[2] * y[1];
+  out[1] = x[2] * y[0] - x[0] * y[2];
+  out[2] = x[0] * y[1] - x[1] * y[0];
+  out[3] = x[1] * y[5] - x[2] * y[4] + x[4] * y[2] - x[5] * y[1];
+  out[4] = x[2] * y[3] - x[0] * y[5] + x[5] * y[0] - x[3] * y[2];
+  out[5] = x[0] * y[4] - x[1] * y[3] + x[3] * y[1] - x[4] * y[0];
+}
+
+}  // namespace internal
+
 /// \brief ad(X) = [[skew(w), 0], [skew(v), skew(w)]], so that [X, Y] = ad(X) Y.
 template <typename Derived>
 Matrix6<typename Derived::Scalar> adMatrix(const Eigen::MatrixBase<Derived>& X) {
@@ -143,10 +159,17 @@ SE3Tpl<typename Derived::Scalar> expScrew(const Eigen::MatrixBase<Derived>& X,
   }
   const Vector3<S> w = X.template head<3>();
   const S s = std::sin(t);
-  const S c1 = S(1) - std::cos(t);
-  const Matrix3<S> W = skew(w);
-  const Matrix3<S> W2 = W * W;
-  C.R += s * W + c1 * W2;
+  const S c = std::cos(t);
+  const S c1 = S(1) - c;
+  // R = cos(t) I + sin(t) skew(w) + (1 - cos t) w w^T (Rodrigues, |w| = 1), without W * W.
+  C.R.noalias() = c1 * (w * w.transpose());
+  C.R.diagonal().array() += c;
+  C.R(0, 1) -= s * w(2);
+  C.R(0, 2) += s * w(1);
+  C.R(1, 0) += s * w(2);
+  C.R(1, 2) -= s * w(0);
+  C.R(2, 0) -= s * w(1);
+  C.R(2, 1) += s * w(0);
   const Vector3<S> Wv = w.cross(v);
   const Vector3<S> W2v = w.cross(Wv);
   C.p = t * v + c1 * Wv + (t - s) * W2v;

@@ -19,6 +19,10 @@ using Matrix6 = Eigen::Matrix<S, 6, 6>;
 /// A set of screws, one (w, v) screw per column (MATH.md §1).
 template <typename S>
 using Matrix6X = Eigen::Matrix<S, 6, Eigen::Dynamic>;
+/// A set of screws stored component-major (row-major 6 x m): each of the six components is
+/// one contiguous row, so the derivative kernels stream through entries with SIMD.
+template <typename S>
+using Block6 = Eigen::Matrix<S, 6, Eigen::Dynamic, Eigen::RowMajor>;
 /// A set of points or vectors, one per column.
 template <typename S>
 using Matrix3X = Eigen::Matrix<S, 3, Eigen::Dynamic>;

@@ -98,6 +98,7 @@ class ChainTpl {
     }
     c.tip_ = c.A_.back().inverse() * home_pose;
     c.home_ = home_pose;
+    c.initJointFrames();
     return c;
   }
 
@@ -128,6 +129,7 @@ class ChainTpl {
     }
     c.tip_ = tip ? internal::validatePose<Scalar>(*tip, "tip", -1, tol.unit_norm) : SE3();
     c.home_ = c.A_.back() * c.tip_;
+    c.initJointFrames();
     return c;
   }
 
@@ -149,6 +151,16 @@ class ChainTpl {
   /// Pitch h_i = w . v (0 for revolute and prismatic joints).
   Scalar pitch(int i) const { return pitches_.at(std::size_t(i)); }
   bool isPrismatic(int i) const { return types_[std::size_t(i)] == JointType::Prismatic; }
+
+  /// G_r: joint r's frame in body r's frame, whose z axis is the joint axis (through the foot
+  /// point of the axis), so that X_r = Ad(G_r) (e_z, h_r e_z), or Ad(G_r) (0, e_z) for a
+  /// prismatic joint. The kinematics runs in these frames: one constant pose and one
+  /// rotation about (or translation along) z per joint.
+  const SE3& jointFrame(int r) const { return G_.at(std::size_t(r)); }
+  /// G_{r-1}^-1 B_r G_r: joint frame r relative to joint frame r-1 at q_r = 0.
+  const SE3& jointOffset(int r) const { return Bj_.at(std::size_t(r)); }
+  /// G_{n-1}^-1 T: the tip relative to the last joint frame.
+  const SE3& tipFromJointFrame() const { return tip_j_; }
 
  private:
   ChainTpl() = default;
@@ -181,9 +193,40 @@ class ChainTpl {
     return out;
   }
 
+  // A rotation whose third column is the unit vector z.
+  static Matrix3<Scalar> frameWithZ(const Vector3<Scalar>& z) {
+    const Vector3<Scalar> helper =
+        std::abs(z(0)) < Scalar(0.9) ? Vector3<Scalar>::UnitX() : Vector3<Scalar>::UnitY();
+    const Vector3<Scalar> x = (helper - helper.dot(z) * z).normalized();
+    Matrix3<Scalar> R;
+    R << x, z.cross(x), z;
+    return R;
+  }
+
+  void initJointFrames() {
+    const int n = dof();
+    G_.resize(std::size_t(n));
+    Bj_.resize(std::size_t(n));
+    for (int r = 0; r < n; ++r) {
+      const Vector3<Scalar> w = X_.col(r).template head<3>();
+      const Vector3<Scalar> v = X_.col(r).template tail<3>();
+      if (isPrismatic(r)) {
+        G_[std::size_t(r)] = SE3(frameWithZ(v), Vector3<Scalar>::Zero());
+      } else {
+        G_[std::size_t(r)] = SE3(frameWithZ(w), w.cross(v));  // the axis' foot point
+      }
+    }
+    for (int r = 0; r < n; ++r) {
+      const SE3 previous = r == 0 ? SE3() : G_[std::size_t(r) - 1].inverse();
+      Bj_[std::size_t(r)] = previous * B_[std::size_t(r)] * G_[std::size_t(r)];
+    }
+    tip_j_ = G_.back().inverse() * tip_;
+  }
+
   Matrix6X<Scalar> X_, Y_;
   std::vector<SE3> B_, A_;
-  SE3 tip_, home_;
+  std::vector<SE3> G_, Bj_;  // joint frames and the offsets between them
+  SE3 tip_, home_, tip_j_;
   std::vector<JointType> types_;
   std::vector<Scalar> pitches_;
 };

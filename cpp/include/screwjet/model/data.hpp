@@ -36,16 +36,18 @@ struct DataTpl {
   int body = -1;
   Frame frame = Frame::Spatial;
 
-  std::vector<SE3> poses;           ///< C_r(q), pose of body r (n entries)
+  std::vector<SE3> poses;           ///< C_r(q), pose of body r (filled by forwardKinematics)
+  std::vector<SE3> joint_poses;     ///< C_r(q) G_r: pose of joint frame r (chain.jointFrame)
   SE3 target;                       ///< pose of the target frame (tip or body r)
   Matrix6X<Scalar> spatial_screws;  ///< S_i(q), 6 x n (MATH.md §3)
   Matrix6X<Scalar> screws;          ///< joint screws in `frame`, 6 x n
   /// derivatives[v], v = 1..max_order: 6 x entryCount(active_joints, v, frame), one column
-  /// per distinct nonzero entry in canonical order (multiset.hpp). derivatives[0] is unused.
-  std::vector<Matrix6X<Scalar>> derivatives;
-  /// Hybrid only: the spatial derivative blocks and the derivatives of the target origin p,
-  /// point_derivatives[m] = 3 x C(active + m - 1, m) (point_derivatives[0] = p).
-  std::vector<Matrix6X<Scalar>> spatial_derivatives;
+  /// per distinct nonzero entry in canonical order (multiset.hpp), stored component-major.
+  /// derivatives[0] holds the joint screws of the frame in the same layout (the order-0 block).
+  std::vector<Block6<Scalar>> derivatives;
+  /// Hybrid only: the spatial derivative blocks ([0]: the spatial screws) and the derivatives
+  /// of the target origin p, point_derivatives[m] = 3 x C(active + m - 1, m) ([0] = p).
+  std::vector<Block6<Scalar>> spatial_derivatives;
   std::vector<Matrix3X<Scalar>> point_derivatives;
   /// Recursion tables per order (spatial tables for the hybrid frame).
   std::vector<internal::OrderLayout> layouts;
@@ -58,12 +60,11 @@ struct DataTpl {
     for (int v = 1; v <= max_order; ++v) {
       const long double m = (long double)internal::entryCount(active_joints, v, frame);
       bytes += m * (6 * sizeof(Scalar));
+      bytes += (long double)active_joints * active_joints * sizeof(internal::Run);
       if (frame == Frame::Hybrid) {
         const long double ms = (long double)internal::entryCount(active_joints, v, Frame::Spatial);
-        bytes += ms * (6 * sizeof(Scalar) + 8);
+        bytes += ms * (6 * sizeof(Scalar));
         bytes += (long double)internal::multisetCount(active_joints, v) * 3 * sizeof(Scalar);
-      } else {
-        bytes += m * 8;  // parent and joint tables
       }
     }
     const long double cap = (long double)std::numeric_limits<std::size_t>::max();
@@ -99,19 +100,22 @@ struct DataTpl {
     }
     const int n = num_joints;
     poses.resize(std::size_t(n));
+    joint_poses.resize(std::size_t(n));
     spatial_screws.setZero(6, n);
     screws.setZero(6, n);
     binomials = internal::BinomialTable(active_joints + max_order + 1, max_order + 1);
     derivatives.resize(std::size_t(max_order) + 1);
     layouts.resize(std::size_t(max_order) + 1);
+    derivatives[0].setZero(6, n);
     const Frame table_frame = frame == Frame::Hybrid ? Frame::Spatial : frame;
     for (int v = 1; v <= max_order; ++v) {
       derivatives[std::size_t(v)].setZero(6, internal::entryCount(active_joints, v, frame));
-      layouts[std::size_t(v)] = internal::buildLayout(table_frame, active_joints, v, binomials);
+      layouts[std::size_t(v)] = internal::buildLayout(table_frame, active_joints, v);
     }
     if (frame == Frame::Hybrid) {
       spatial_derivatives.resize(std::size_t(max_order) + 1);
       point_derivatives.resize(std::size_t(max_order) + 1);
+      spatial_derivatives[0].setZero(6, n);
       point_derivatives[0].setZero(3, 1);
       for (int v = 1; v <= max_order; ++v) {
         spatial_derivatives[std::size_t(v)].setZero(

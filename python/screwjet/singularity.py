@@ -1,0 +1,211 @@
+"""Singularity escape of serial chains: where the tip can still go at second order.
+
+At a configuration where the Jacobian (or a point's Jacobian) loses rank, the tip cannot
+move along the complement of its image at first order. Along any joint motion
+q(t) = q + t x + (t^2 / 2) y + ..., the component of the tip's displacement along a
+direction u of that complement is (t^2 / 2) Q_u(x) + O(t^3), with the quadratic form
+Q_u(x) = u^T F_2(x) (pose) or u . D^2 p[x, x] (position): the sign pattern of Q_u tells
+whether the tip can leave the singular configuration towards +u, -u, both, or whether
+third order is needed (MATH.md §7.4).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._core import Chain, fk_derivatives, jacobian
+from ._linalg import (
+    as_chain,
+    as_configuration,
+    as_tol,
+    readonly,
+    second_order_forms,
+    svd_split,
+)
+
+#: Default relative tolerance of the rank and sign decisions.
+DEFAULT_TOL = 1e-9
+
+TASKS = ("pose", "position")
+
+
+@dataclass(frozen=True, eq=False)
+class SingularityEscape:
+    """Second-order analysis of a (possibly) singular configuration of a serial chain.
+
+    Attributes
+    ----------
+    task : str
+        'pose' (spatial twists, 6 coordinates) or 'position' (a point, 3 coordinates).
+    rank : int
+        Rank of the spatial Jacobian (pose) or of the point's Jacobian (position).
+    directions : (6, c) or (3, c) array
+        Orthonormal basis of the complement of the image: the directions the tip cannot
+        take at first order (c = 0 at a regular configuration). Ordered by the strength
+        of their second-order form (those with a zero form last); a one-sided direction is
+        flipped to point to the side that can be reached (its form is >= 0).
+    forms : (c, n, n) array
+        Symmetric matrices A with Q_u(x) = x^T A x for each direction (after the flip).
+    sides : tuple of str
+        Per direction: 'two-sided' (indefinite form: both +u and -u reachable at second
+        order), 'one-sided' (semidefinite and nonzero: a boundary, only +u reachable),
+        'undetermined' (zero form: third order is needed).
+    kernel : (n, n - rank) array
+        Orthonormal basis of ker J.
+    kernel_sides : tuple of str
+        The same classification for the forms restricted to ker J (MATH.md §7.4's
+        phrasing: joint motions that do not move the tip at first order).
+    tol : float
+    notes : tuple of str
+    """
+
+    task: str
+    rank: int
+    directions: np.ndarray
+    forms: np.ndarray
+    sides: tuple
+    kernel: np.ndarray
+    kernel_sides: tuple
+    tol: float
+    notes: tuple = ()
+
+
+def _side(A: np.ndarray, thr: float) -> tuple[str, int]:
+    """('two-sided' | 'one-sided' | 'undetermined', sign to apply to u)."""
+    if A.size == 0:
+        return "undetermined", 1
+    lam = np.linalg.eigvalsh(A)
+    pos, neg = lam[-1] > thr, lam[0] < -thr
+    if pos and neg:
+        return "two-sided", 1
+    if pos:
+        return "one-sided", 1
+    if neg:
+        return "one-sided", -1
+    return "undetermined", 1
+
+
+def singularity_escape(
+    chain: Chain, q, task: str = "pose", point=None, tol: float = DEFAULT_TOL
+) -> SingularityEscape:
+    """Directions the tip cannot take at first order, and whether second order reaches them.
+
+    Parameters
+    ----------
+    chain : Chain
+    q : (n,) array
+    task : {'pose', 'position'}
+        'pose': the spatial twist of the tip, J the spatial Jacobian (6, n);
+        'position': a point fixed on the tip, J its (3, n) Jacobian.
+    point : (3,) array, optional
+        The point in the tip's frame (position task only; default: the tip origin).
+    tol : float
+        Relative tolerance: rank of J (singular values above ``tol * s_max``); a form is
+        zero, or an eigenvalue of it counts as nonzero, relative to ``tol`` times the size
+        of the second-order terms (pose: max_ij |S_i||S_j|; position: the largest of
+        |D^2 p| and the columns of J).
+
+    Returns
+    -------
+    SingularityEscape
+        ``rank``, ``directions`` (a basis of the complement of image J), ``forms``, ``sides``
+        and their restriction to ker J (``kernel``, ``kernel_sides``).
+
+    Raises
+    ------
+    ValueError
+        For an unknown task, a point with the pose task or of the wrong shape, a wrong q,
+        NaN/inf, or a bad tol.
+
+    Notes
+    -----
+    For u orthogonal to image J and any joint motion q + t x + (t^2 / 2) y + O(t^3), the
+    u-component of the tip's displacement is (t^2 / 2) Q_u(x) + O(t^3) because u^T J y = 0:
+
+    - pose: the displacement log(f(q(t)) f(q)^-1) = t J x + (t^2 / 2)(J y + F_2(x)) + O(t^3)
+      with F_2(x) = sum_{j<i} [S_j, S_i] x_j x_i (MATH.md §6, §7.4), so
+      Q_u(x) = u^T F_2(x), A = sym(u^T [S_j, S_i]) for j < i;
+    - position: p(q(t)) = p + t J x + (t^2 / 2)(J y + D^2 p[x, x]) + O(t^3), Q_u(x) =
+      u . D^2 p[x, x] with the point's Hessian D^2 p from ``fk_derivatives(chain, q, 2)``
+      (d^2 f / dq_a dq_b = hat(S_a) hat(S_b) f, a <= b, MATH.md §5).
+
+    The form is taken over **all** joint displacements x, not only ker J as MATH.md §7.4
+    phrases it: x outside ker J also moves the tip at first order, but only within image J,
+    so the u-component is still second order and its sign is what decides whether the tip
+    can reach +u or -u. On ker J alone (``kernel_sides``) the form describes the motions
+    that leave the tip still at first order; it can be definite where the full form is
+    not. Consequence for the pose task: the diagonal of A is zero ([S_i, S_i] = 0), so a
+    nonzero pose form is always indefinite ('two-sided'); one-sided boundaries show up in
+    the position task (a stretched arm can only move its tip inward) and in
+    ``kernel_sides``. The basis of the complement is rotated by the right singular vectors
+    of the linear map u -> A_u, so directions whose form vanishes (which need third order)
+    come last, separate from the others.
+    """
+    chain = as_chain(chain)
+    q = as_configuration(q, chain.dof)
+    tol = as_tol(tol)
+    if not isinstance(task, str) or task not in TASKS:
+        raise ValueError(f"task: expected 'pose' or 'position', got {task!r}")
+    n = chain.dof
+    notes: list[str] = []
+    if task == "pose":
+        if point is not None:
+            raise ValueError("point: applies to task='position' only, got a point with 'pose'")
+        J = jacobian(chain, q, "spatial")
+        norms = np.linalg.norm(J, axis=0)
+        scale = float(np.outer(norms, norms).max())
+        rank, _, U, K = svd_split(J, tol)
+        forms = second_order_forms(J, U)
+    else:
+        if point is None:
+            ph = np.array([0.0, 0.0, 0.0, 1.0])
+        else:
+            p = np.asarray(point, dtype=float)
+            if p.shape != (3,):
+                raise ValueError(f"point: expected shape (3,), got {p.shape}")
+            if not np.all(np.isfinite(p)):
+                raise ValueError("point: contains NaN or inf")
+            ph = np.append(p, 1.0)
+        d1 = fk_derivatives(chain, q, 1)
+        d2 = fk_derivatives(chain, q, 2)
+        J = np.zeros((3, n))
+        for c, (b,) in enumerate(np.asarray(d1.index)):
+            J[:, b] = np.asarray(d1.values)[:3, :, c] @ ph
+        H = np.zeros((3, n, n))
+        for c, (a, b) in enumerate(np.asarray(d2.index)):
+            H[:, a, b] = H[:, b, a] = np.asarray(d2.values)[:3, :, c] @ ph
+        scale = max(float(np.abs(H).max()), float(np.linalg.norm(J, axis=0).max()), 1e-300)
+        rank, _, U, K = svd_split(J, tol)
+        forms = np.einsum("kl,kab->lab", U, H)
+    c = U.shape[1]
+    if c:
+        # rotate the complement basis: directions with zero forms last
+        M = forms.reshape(c, -1).T  # (n^2, c)
+        _, _, Vt = np.linalg.svd(M, full_matrices=True)
+        U = U @ Vt.T
+        forms = np.einsum("ml,mab->lab", Vt.T, forms)
+    sides: list[str] = []
+    ksides: list[str] = []
+    thr = tol * scale
+    for i in range(c):
+        side, sg = _side(forms[i], thr)
+        if sg < 0:
+            U[:, i] *= -1
+            forms[i] *= -1
+        sides.append(side)
+        ksides.append(_side(K.T @ forms[i] @ K, thr)[0])
+        if side == "undetermined":
+            notes.append(f"direction {i}: zero second-order form, third order is needed")
+    return SingularityEscape(
+        task=task,
+        rank=rank,
+        directions=readonly(U),
+        forms=readonly(forms),
+        sides=tuple(sides),
+        kernel=readonly(K),
+        kernel_sides=tuple(ksides),
+        tol=tol,
+        notes=tuple(notes),
+    )
