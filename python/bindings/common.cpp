@@ -14,7 +14,11 @@ std::size_t& memoryLimit() {
 }
 
 Frame parseFrame(const py::handle& frame) {
-  if (py::isinstance<py::str>(frame)) {
+  if (PyUnicode_Check(frame.ptr())) {
+    // Fast path for the canonical names, then any case and Pinocchio's names.
+    if (PyUnicode_CompareWithASCIIString(frame.ptr(), "spatial") == 0) return Frame::Spatial;
+    if (PyUnicode_CompareWithASCIIString(frame.ptr(), "body") == 0) return Frame::Body;
+    if (PyUnicode_CompareWithASCIIString(frame.ptr(), "hybrid") == 0) return Frame::Hybrid;
     std::string s = frame.cast<std::string>();
     for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (s == "spatial" || s == "world") return Frame::Spatial;

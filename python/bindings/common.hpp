@@ -152,14 +152,16 @@ void runBatch(const PyChain& chain, Frame frame, int order, int body, py::ssize_
               int num_threads, Work&& work) {
   const int threads =
       int(std::min<py::ssize_t>(std::max(1, num_threads), std::max<py::ssize_t>(count, 1)));
+  if (threads == 1) {  // the common single call: no thread, no lease vector
+    const PyChain::Lease<W> lease = chain.acquire<W>(frame, order, body);
+    py::gil_scoped_release release;
+    work(*lease, py::ssize_t(0), count);
+    return;
+  }
   std::vector<PyChain::Lease<W>> leases;
   leases.reserve(std::size_t(threads));
   for (int t = 0; t < threads; ++t) leases.push_back(chain.acquire<W>(frame, order, body));
   py::gil_scoped_release release;
-  if (threads == 1) {
-    work(*leases[0], py::ssize_t(0), count);
-    return;
-  }
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
   std::vector<std::thread> pool;
   pool.reserve(std::size_t(threads));

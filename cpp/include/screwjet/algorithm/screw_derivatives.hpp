@@ -104,7 +104,8 @@ void hybridStep(DataTpl<S>& d) {
   const BinomialTable& C = d.binomials;
   const int na = d.active_joints;
   Block6<S>& out = d.derivatives[v];
-  std::array<int, v> a{}, u{}, count{}, chosen{}, rest{}, part{};
+  std::array<int, v> a{}, u{}, count{}, chosen{};
+  std::array<int, kMaxOrder> rest{}, part{};  // full size: the rank helpers read up to kMaxOrder
   std::int64_t col = 0;
   for (int i = 0; i < na; ++i) {
     const auto w_i = d.spatial_screws.col(i).template head<3>();
