@@ -1,0 +1,185 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// "Preallocated" as a test: compute* and writeDense run with Eigen's malloc check switched off
+// (EIGEN_RUNTIME_NO_MALLOC, set by tests/cpp/CMakeLists.txt) and with every global operator
+// new counted.
+//
+// Eigen reports a forbidden allocation through eigen_assert, which a Release build (NDEBUG)
+// compiles out; so this file supplies its own eigen_assert that records the failure (and
+// lets Eigen carry on) instead of relying on assert().
+#include <atomic>
+#include <cstddef>
+#include <cstdio>
+#include <cstdlib>
+#include <new>
+
+namespace nomalloc {
+inline std::atomic<int> eigen_assert_failures{0};
+inline const char* first_eigen_assert = nullptr;
+inline void onEigenAssert(const char* what) {
+  if (eigen_assert_failures.fetch_add(1) == 0) first_eigen_assert = what;
+}
+inline std::atomic<bool> counting{false};
+inline std::atomic<long> allocations{0};
+}  // namespace nomalloc
+
+#define eigen_assert(x) ((x) ? static_cast<void>(0) : ::nomalloc::onEigenAssert(#x))
+
+#include "test_utils.hpp"
+
+#ifndef EIGEN_RUNTIME_NO_MALLOC
+#error "test_no_malloc must be compiled with EIGEN_RUNTIME_NO_MALLOC (see tests/cpp/CMakeLists.txt)"
+#endif
+
+// Replaceable global allocation functions: count every operator new while `counting` is set.
+// (GCC's -Wmismatched-new-delete cannot tell a replaced pair from the builtin one.)
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 11
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void* operator new(std::size_t size) {
+  if (nomalloc::counting.load()) nomalloc::allocations.fetch_add(1);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return ::operator new(size); }
+void* operator new(std::size_t size, std::align_val_t align) {
+  if (nomalloc::counting.load()) nomalloc::allocations.fetch_add(1);
+  const std::size_t a = static_cast<std::size_t>(align);
+  const std::size_t rounded = (size + a - 1) / a * a;
+  if (void* p = std::aligned_alloc(a, rounded == 0 ? a : rounded)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) {
+  return ::operator new(size, align);
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 11
+#pragma GCC diagnostic pop
+#endif
+
+namespace {
+
+using namespace screwjet_test;
+using screwjet::Chain;
+using screwjet::Data;
+using screwjet::kMaxOrder;
+
+/// Forbids heap allocation (Eigen's check and the operator new counter) for its lifetime.
+class NoAllocationScope {
+ public:
+  NoAllocationScope() {
+    nomalloc::eigen_assert_failures = 0;
+    nomalloc::first_eigen_assert = nullptr;
+    nomalloc::allocations = 0;
+    Eigen::internal::set_is_malloc_allowed(false);
+    nomalloc::counting = true;
+  }
+  ~NoAllocationScope() { release(); }
+  void release() {
+    nomalloc::counting = false;
+    Eigen::internal::set_is_malloc_allowed(true);
+  }
+  NoAllocationScope(const NoAllocationScope&) = delete;
+  NoAllocationScope& operator=(const NoAllocationScope&) = delete;
+};
+
+#define EXPECT_NO_ALLOCATION()                                                              \
+  do {                                                                                      \
+    EXPECT_EQ(nomalloc::eigen_assert_failures.load(), 0)                                    \
+        << "Eigen: " << (nomalloc::first_eigen_assert ? nomalloc::first_eigen_assert : ""); \
+    EXPECT_EQ(nomalloc::allocations.load(), 0) << "operator new calls";                     \
+  } while (0)
+
+// The guards are live: an Eigen heap matrix and a std::vector are both caught.
+TEST(NoMalloc, GuardsDetectAllocations) {
+  {
+    NoAllocationScope scope;
+    Eigen::MatrixXd m(20, 20);
+    m.setZero();
+    scope.release();
+    EXPECT_GE(nomalloc::eigen_assert_failures.load(), 1);
+  }
+  {
+    NoAllocationScope scope;
+    std::vector<int>* v = new std::vector<int>(100, 1);
+    scope.release();
+    delete v;
+    EXPECT_GE(nomalloc::allocations.load(), 2);
+  }
+  {
+    NoAllocationScope scope;
+    Eigen::Matrix<double, 6, 6> fixed = Eigen::Matrix<double, 6, 6>::Identity();
+    fixed = fixed * fixed;
+    scope.release();
+    EXPECT_NO_ALLOCATION();
+  }
+}
+
+// Data built at kMaxOrder in each frame (tip and a body target), then every compute* at every
+// order and the dense export into a preallocated buffer, with allocation forbidden.
+TEST(NoMalloc, ComputePathsDoNotAllocate) {
+  const int n = 4;
+  const auto spec = randomChainSpec(n, 1);
+  const Chain chain = makeChain(spec);
+  const Eigen::VectorXd q = randomConfiguration(n, 2);
+  const Eigen::Vector4d q_fixed = q;
+  std::vector<double> buffer(screwjet::denseScalarCount(n, kMaxOrder));
+  for (Frame frame : kFrames) {
+    for (int body : {-1, 1}) {
+      SCOPED_TRACE(std::string(screwjet::frameName(frame)) + ", body " + std::to_string(body));
+      Data data(chain, kMaxOrder, frame, body);
+      Data fresh(chain, kMaxOrder, frame, body);
+      {
+        NoAllocationScope scope;
+        screwjet::forwardKinematics(chain, data, q);
+        screwjet::computeJointScrews(chain, data, q);
+        screwjet::computeJointScrews(chain, data, q_fixed);
+        for (int v = 1; v <= kMaxOrder; ++v) {
+          screwjet::computeScrewDerivatives(chain, data, q, v);
+          screwjet::writeDense(data.derivatives[std::size_t(v)], data.frame, data.active_joints, n,
+                               v, buffer.data());
+        }
+        screwjet::computeScrewDerivatives<kMaxOrder>(chain, data, q);
+        scope.release();
+        EXPECT_NO_ALLOCATION();
+      }
+      // The work was real: same numbers as an unguarded run.
+      screwjet::computeScrewDerivatives(chain, fresh, q, kMaxOrder);
+      for (int v = 1; v <= kMaxOrder; ++v) {
+        EXPECT_MATRIX_NEAR(data.derivatives[std::size_t(v)], fresh.derivatives[std::size_t(v)],
+                           0.0);
+      }
+      EXPECT_GT(data.derivatives[1].norm(), 0.0);
+      EXPECT_EQ(std::vector<double>(
+                    buffer.begin(),
+                    buffer.begin() + std::ptrdiff_t(screwjet::denseScalarCount(n, kMaxOrder))),
+                screwjet::denseScrewDerivative(fresh, kMaxOrder));
+    }
+  }
+}
+
+// Repeated calls at changing q reuse the same buffers.
+TEST(NoMalloc, RepeatedCallsDoNotAllocate) {
+  const Chain chain = makeChain(randomChainSpec(6, 3));
+  Data spatial(chain, 3, Frame::Spatial), body(chain, 3, Frame::Body),
+      hybrid(chain, 3, Frame::Hybrid);
+  Eigen::VectorXd q = randomConfiguration(6, 4);
+  NoAllocationScope scope;
+  for (int t = 0; t < 20; ++t) {
+    q(t % 6) += 0.1;
+    screwjet::computeScrewDerivatives(chain, spatial, q, 3);
+    screwjet::computeScrewDerivatives(chain, body, q, 2);
+    screwjet::computeScrewDerivatives<3>(chain, hybrid, q);
+  }
+  scope.release();
+  EXPECT_NO_ALLOCATION();
+}
+
+}  // namespace
