@@ -28,22 +28,6 @@ std::string denseShapeText(py::ssize_t batch, int n, int order) {
   return os.str();
 }
 
-// max_bytes argument: None -> the memory limit; else a non-negative int or float byte count.
-std::size_t parseMaxBytes(const py::object& max_bytes) {
-  if (max_bytes.is_none()) return memoryLimit();
-  double bytes = -1;
-  if (!py::isinstance<py::bool_>(max_bytes) &&
-      (PyIndex_Check(max_bytes.ptr()) || PyFloat_Check(max_bytes.ptr()))) {
-    bytes = py::float_(max_bytes).cast<double>();
-  }
-  if (!(bytes >= 0) || !std::isfinite(bytes)) {
-    throw py::value_error("max_bytes: expected None (the memory limit) or a non-negative byte "
-                          "count, got " + std::string(py::repr(max_bytes)));
-  }
-  const long double cap = (long double)std::numeric_limits<std::size_t>::max();
-  return (long double)bytes >= cap ? std::numeric_limits<std::size_t>::max() : std::size_t(bytes);
-}
-
 // Shape (B?, 6, n, ..., n) after checking its size against the limit, before allocating.
 std::vector<py::ssize_t> denseShape(py::ssize_t batch, int n, int order, std::int64_t entries,
                                     const py::object& max_bytes) {
@@ -64,6 +48,24 @@ std::vector<py::ssize_t> denseShape(py::ssize_t batch, int n, int order, std::in
   shape.push_back(6);
   for (int k = 0; k <= order; ++k) shape.push_back(n);
   return shape;
+}
+
+// The derivatives up to `order` of every configuration of q (GIL released, worker threads),
+// each handed to sink(data, b) while its workspace holds them.
+template <typename Sink>
+void derivativesOfBatch(const PyChain& c, const Configurations& q, Frame frame, int order,
+                        int body, int num_threads, Sink&& sink) {
+  const int n = c.chain().dof();
+  runBatch(c, frame, order, body, q.count(), checkThreads(num_threads),
+           [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
+             for (py::ssize_t b = b0; b < b1; ++b) {
+               internal::jointScrewsKernel<double>(c.chain(), d,
+                                                   Eigen::Map<const Eigen::VectorXd>(q.row(b), n));
+               internal::withOrder(order,
+                                   [&](auto k) { internal::derivativesUpTo<decltype(k)::value>(d); });
+               sink(d, b);
+             }
+           });
 }
 
 /// The order-v derivatives of one call: values (6, m) or (B, 6, m) and their index rows.
@@ -153,25 +155,19 @@ pattern. Its size is checked first: above max_bytes (default screwjet.get_memory
         const int body = parseBody(body_obj, n);
         const int active = body < 0 ? n : body + 1;
         const std::int64_t mcols = internal::entryCount(active, order, frame);
+        // Size check first: mcols saturates at INT64_MAX, so 6 * mcols may not be formed before.
+        checkWorkspace(active, order, frame,
+                       (long double)mcols * 6 * 8 * (long double)std::max<py::ssize_t>(q.count(), 1));
         const py::ssize_t m6 = 6 * py::ssize_t(mcols);
         // C order: the component-major blocks are copied whole.
         std::vector<py::ssize_t> shape{6, py::ssize_t(mcols)};
         if (q.batch >= 0) shape.insert(shape.begin(), q.batch);
-        checkWorkspace(active, order, frame, (long double)m6 * 8 * (long double)q.count());
         py::array_t<double> values(shape);
         double* o = values.mutable_data();
-        runBatch(c, frame, order, body, q.count(), checkThreads(num_threads),
-                 [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
-                   for (py::ssize_t b = b0; b < b1; ++b) {
-                     internal::jointScrewsKernel<double>(c.chain(), d,
-                                                         Eigen::Map<const Eigen::VectorXd>(q.row(b), n));
-                     internal::withOrder(order, [&](auto k) {
-                       internal::derivativesUpTo<decltype(k)::value>(d);
-                     });
-                     std::copy(d.derivatives[std::size_t(order)].data(),
-                               d.derivatives[std::size_t(order)].data() + m6, o + m6 * b);
-                   }
-                 });
+        derivativesOfBatch(c, q, frame, order, body, num_threads, [&](const Data& d, py::ssize_t b) {
+          std::copy(d.derivatives[std::size_t(order)].data(),
+                    d.derivatives[std::size_t(order)].data() + m6, o + m6 * b);
+        });
         values.attr("flags").attr("writeable") = false;
         return ScrewDerivatives{values, order, n, active, body, frame, q.batch};
       },
@@ -222,18 +218,10 @@ ValueError
             denseShape(q.batch, n, order, internal::entryCount(active, order, frame), max_bytes));
         const std::size_t per = denseScalarCount(n, order);
         double* o = out.mutable_data();
-        runBatch(c, frame, order, body, q.count(), checkThreads(num_threads),
-                 [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
-                   for (py::ssize_t b = b0; b < b1; ++b) {
-                     internal::jointScrewsKernel<double>(c.chain(), d,
-                                                         Eigen::Map<const Eigen::VectorXd>(q.row(b), n));
-                     internal::withOrder(order, [&](auto k) {
-                       internal::derivativesUpTo<decltype(k)::value>(d);
-                     });
-                     writeDense(d.derivatives[std::size_t(order)], frame, active, n, order,
-                                o + per * std::size_t(b));
-                   }
-                 });
+        derivativesOfBatch(c, q, frame, order, body, num_threads, [&](const Data& d, py::ssize_t b) {
+          writeDense(d.derivatives[std::size_t(order)], frame, active, n, order,
+                     o + per * std::size_t(b));
+        });
         return out;
       },
       py::arg("chain"), py::arg("q"), py::arg("order"), py::arg("frame") = "spatial",

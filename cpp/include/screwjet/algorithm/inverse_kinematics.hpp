@@ -49,7 +49,8 @@ void inverseKinematicsDerivatives(const ChainTpl<S>& chain,
   if (null_space.size() != 0 && !null_space.allFinite()) internal::fail("null_space: contains NaN or inf");
   computeJointScrews(chain, t.kinematics, q);
   const Matrix6X<S> J = t.kinematics.screws;
-  Eigen::JacobiSVD<Eigen::Matrix<S, 6, Eigen::Dynamic>> svd(J, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  using MatrixX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  const Eigen::JacobiSVD<MatrixX> svd(MatrixX(J), Eigen::ComputeThinU | Eigen::ComputeThinV);
   const auto& sigma = svd.singularValues();
   const S smax = sigma.size() ? sigma(0) : S(0);
   int rank = 0;

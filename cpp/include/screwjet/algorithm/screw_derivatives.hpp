@@ -94,71 +94,40 @@ void pointStep(DataTpl<S>& d) {
   } while (nextColex(c.data(), Order, 0, d.active_joints - 1));
 }
 
-// Hybrid entry (i; a): H_i = (w_i, v_i + w_i x p), so by Leibniz over the positions of a,
-// d_a H_i = (d_a w_i, d_a v_i + sum_{g subset of a} d_{a-g} w_i x d_g p) (MATH.md §4).
-// Sub-multisets g are enumerated with multiplicity C(count, chosen); indices >= i must lie in
-// g, because d_r S_i = 0 unless max(r) < i.
+// Hybrid entry (i; a): H_i = (w_i, u_i) with u_i = v_i + w_i x p = dp/dq_i, the velocity of
+// the target origin due to joint i. So the linear part of d_a H_i is d_{a + i} p, one entry of
+// the order-(v + 1) point block (this is the Leibniz rule of MATH.md §4 summed in closed form),
+// and the angular part is the spatial d_a w_i (zero unless max(a) < i).
 template <int Order, typename S>
 void hybridStep(DataTpl<S>& d) {
   constexpr int v = Order;
   const BinomialTable& C = d.binomials;
   const int na = d.active_joints;
+  const Matrix3X<S>& points = d.point_derivatives[v + 1];
   Block6<S>& out = d.derivatives[v];
-  std::array<int, v> a{}, u{}, count{}, chosen{};
-  std::array<int, kMaxOrder> rest{}, part{};  // full size: the rank helpers read up to kMaxOrder
+  std::array<int, kMaxOrder> a{};
+  std::array<int, kMaxOrder + 1> merged{};
   std::int64_t col = 0;
   for (int i = 0; i < na; ++i) {
-    const auto w_i = d.spatial_screws.col(i).template head<3>();
     a.fill(0);
     do {
-      int K = 0;
+      int m = 0;
+      bool placed = false;
       for (int k = 0; k < v; ++k) {
-        if (K > 0 && u[K - 1] == a[k]) {
-          ++count[K - 1];
-        } else {
-          u[K] = a[k];
-          count[K] = 1;
-          ++K;
+        if (!placed && i <= a[std::size_t(k)]) {
+          merged[std::size_t(m++)] = i;
+          placed = true;
         }
+        merged[std::size_t(m++)] = a[std::size_t(k)];
       }
-      Vector3<S> ang = Vector3<S>::Zero();
-      Vector3<S> lin = Vector3<S>::Zero();
-      if (a[v - 1] < i) {
+      if (!placed) merged[std::size_t(m)] = i;
+      if (a[std::size_t(v) - 1] < i) {
         const auto D = d.spatial_derivatives[v].col(C(i + v - 1, v + 1) + lexRank(a.data(), v, i - 1, C));
-        ang = D.template head<3>();
-        lin = D.template tail<3>();
+        out.col(col).template head<3>() = D.template head<3>();
+      } else {
+        out.col(col).template head<3>().setZero();
       }
-      for (int k = 0; k < K; ++k) chosen[k] = u[k] >= i ? count[k] : 0;
-      while (true) {
-        int nr = 0, ng = 0;
-        S coef = S(1);
-        for (int k = 0; k < K; ++k) {
-          for (int t = chosen[k]; t < count[k]; ++t) rest[nr++] = u[k];
-          for (int t = 0; t < chosen[k]; ++t) part[ng++] = u[k];
-          coef *= S(C(count[k], chosen[k]));
-        }
-        const Vector3<S> w_rest =
-            nr == 0 ? Vector3<S>(w_i)
-                    : Vector3<S>(d.spatial_derivatives[nr]
-                                     .col(C(i + nr - 1, nr + 1) + lexRank(rest.data(), nr, i - 1, C))
-                                     .template head<3>());
-        const auto p_part = d.point_derivatives[ng].col(ng == 0 ? 0 : colexRank(part.data(), ng, 0, C));
-        lin += coef * w_rest.cross(p_part);
-        int k = 0;
-        for (; k < K; ++k) {
-          if (u[k] >= i) continue;
-          if (chosen[k] < count[k]) {
-            ++chosen[k];
-            break;
-          }
-          chosen[k] = 0;
-        }
-        if (k == K) break;
-      }
-      // Fixed-size halves, not a comma initializer: GCC 12 -Warray-bounds misreads the packet
-      // path of `col << ang, lin` for float (a false positive that breaks -Werror builds).
-      out.col(col).template head<3>() = ang;
-      out.col(col).template tail<3>() = lin;
+      out.col(col).template tail<3>() = points.col(colexRank(merged.data(), v + 1, 0, C));
       ++col;
     } while (nextColex(a.data(), v, 0, na - 1));
   }
@@ -181,7 +150,8 @@ void derivativesUpTo(DataTpl<S>& d) {
       if constexpr (Order == 1) d.point_derivatives[0].col(0) = d.target.p;
       recursionStep<true>(L, d.spatial_derivatives[0], d.spatial_derivatives[Order - 1],
                           d.spatial_derivatives[Order]);
-      pointStep<Order>(d);
+      if constexpr (Order == 1) pointStep<1>(d);
+      pointStep<Order + 1>(d);
       hybridStep<Order>(d);
       break;
   }

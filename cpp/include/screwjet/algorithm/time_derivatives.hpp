@@ -125,6 +125,28 @@ void targetTwists(TimeDataTpl<S>& t, int index, const SE3Tpl<S>& F, const Vector
   }
 }
 
+// Checks a motion qs with k + extra rows q, q', ... (extra = 2: twists to order k; extra = 1:
+// Jacobians to order k), computes the joint screws at q and returns k.
+template <typename S>
+int startMotion(const ChainTpl<S>& chain,
+                TimeDataTpl<S>& t,
+                const Eigen::Ref<const RowMatrixX<S>>& qs,
+                int extra) {
+  checkData(chain, t.kinematics);
+  const int k = int(qs.rows()) - extra;
+  if (qs.cols() != chain.dof() || k < 0) {
+    fail("qs: expected shape (k + ", extra, ", ", chain.dof(), ") = rows q, q', ..., q^(k",
+         extra == 2 ? "+1" : "", "), got (", qs.rows(), ", ", qs.cols(), ")");
+  }
+  if (k > t.max_order) {
+    fail("qs: ", qs.rows(), " rows ask for order ", k, ", above the order ", t.max_order,
+         " this TimeData was built for");
+  }
+  if (!qs.allFinite()) fail("qs: contains NaN or inf");
+  jointScrewsKernel<S>(chain, t.kinematics, qs.row(0).transpose());
+  return k;
+}
+
 template <typename S>
 int targetIndex(const TimeDataTpl<S>& t) {
   return t.kinematics.body < 0 ? t.num_joints - 1 : t.kinematics.body;
@@ -148,18 +170,7 @@ void computeTwistDerivatives(const ChainTpl<S>& chain,
                              TimeDataTpl<S>& t,
                              const Eigen::Ref<const RowMatrixX<typename ChainTpl<S>::Scalar>>& qs,
                              const Vector3<S>& point = Vector3<S>::Zero()) {
-  internal::checkData(chain, t.kinematics);
-  const int k = int(qs.rows()) - 2;
-  if (qs.cols() != chain.dof() || k < 0) {
-    internal::fail("qs: expected shape (k + 2, ", chain.dof(), ") = rows q, q', ..., q^(k+1), got (",
-                   qs.rows(), ", ", qs.cols(), ")");
-  }
-  if (k > t.max_order) {
-    internal::fail("qs: ", qs.rows(), " rows ask for order ", k, ", above the order ", t.max_order,
-                   " this TimeData was built for");
-  }
-  if (!qs.allFinite()) internal::fail("qs: contains NaN or inf");
-  internal::jointScrewsKernel<S>(chain, t.kinematics, qs.row(0).transpose());
+  const int k = internal::startMotion(chain, t, qs, 2);
   internal::withOrder<0>(k, [&](auto K) {
     constexpr int kK = decltype(K)::value;
     internal::timeRecursion<kK>(t, qs, internal::targetIndex(t) + 1);
@@ -177,18 +188,7 @@ template <typename S>
 void computeJacobianTimeDerivatives(const ChainTpl<S>& chain,
                                     TimeDataTpl<S>& t,
                                     const Eigen::Ref<const RowMatrixX<typename ChainTpl<S>::Scalar>>& qs) {
-  internal::checkData(chain, t.kinematics);
-  const int k = int(qs.rows()) - 1;
-  if (qs.cols() != chain.dof() || k < 0) {
-    internal::fail("qs: expected shape (k + 1, ", chain.dof(), ") = rows q, q', ..., q^(k), got (",
-                   qs.rows(), ", ", qs.cols(), ")");
-  }
-  if (k > t.max_order) {
-    internal::fail("qs: ", qs.rows(), " rows ask for order ", k, ", above the order ", t.max_order,
-                   " this TimeData was built for");
-  }
-  if (!qs.allFinite()) internal::fail("qs: contains NaN or inf");
-  internal::jointScrewsKernel<S>(chain, t.kinematics, qs.row(0).transpose());
+  const int k = internal::startMotion(chain, t, qs, 1);
   internal::withOrder<0>(k, [&](auto K) {
     constexpr int kK = decltype(K)::value;
     constexpr internal::Pascal<kK> C;

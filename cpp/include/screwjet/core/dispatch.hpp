@@ -13,14 +13,15 @@ namespace screwjet::internal {
 template <int MinOrder, typename F, int... Offsets>
 decltype(auto) withOrderImpl(int order, F&& f, std::integer_sequence<int, Offsets...>) {
   using R = decltype(f(std::integral_constant<int, MinOrder>{}));
+  // (void): the fold's value is unused on purpose (clang -Wunused-value).
   if constexpr (std::is_void_v<R>) {
-    ((order == MinOrder + Offsets
+    (void)((order == MinOrder + Offsets
           ? (f(std::integral_constant<int, MinOrder + Offsets>{}), true)
           : false) ||
      ...);
   } else {
     R result{};
-    ((order == MinOrder + Offsets
+    (void)((order == MinOrder + Offsets
           ? (result = f(std::integral_constant<int, MinOrder + Offsets>{}), true)
           : false) ||
      ...);

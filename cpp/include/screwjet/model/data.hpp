@@ -46,7 +46,8 @@ struct DataTpl {
   /// derivatives[0] holds the joint screws of the frame in the same layout (the order-0 block).
   std::vector<Block6<Scalar>> derivatives;
   /// Hybrid only: the spatial derivative blocks ([0]: the spatial screws) and the derivatives
-  /// of the target origin p, point_derivatives[m] = 3 x C(active + m - 1, m) ([0] = p).
+  /// of the target origin p, point_derivatives[m] = 3 x C(active + m - 1, m) for
+  /// m = 0..max_order + 1 ([0] = p), colex order.
   std::vector<Block6<Scalar>> spatial_derivatives;
   std::vector<Matrix3X<Scalar>> point_derivatives;
   /// Recursion tables per order (spatial tables for the hybrid frame).
@@ -64,7 +65,7 @@ struct DataTpl {
       if (frame == Frame::Hybrid) {
         const long double ms = (long double)internal::entryCount(active_joints, v, Frame::Spatial);
         bytes += ms * (6 * sizeof(Scalar));
-        bytes += (long double)internal::multisetCount(active_joints, v) * 3 * sizeof(Scalar);
+        bytes += (long double)internal::multisetCount(active_joints, v + 1) * 3 * sizeof(Scalar);
       }
     }
     const long double cap = (long double)std::numeric_limits<std::size_t>::max();
@@ -114,13 +115,15 @@ struct DataTpl {
     }
     if (frame == Frame::Hybrid) {
       spatial_derivatives.resize(std::size_t(max_order) + 1);
-      point_derivatives.resize(std::size_t(max_order) + 1);
+      point_derivatives.resize(std::size_t(max_order) + 2);
       spatial_derivatives[0].setZero(6, n);
       point_derivatives[0].setZero(3, 1);
       for (int v = 1; v <= max_order; ++v) {
         spatial_derivatives[std::size_t(v)].setZero(
             6, internal::entryCount(active_joints, v, Frame::Spatial));
-        point_derivatives[std::size_t(v)].setZero(3, internal::multisetCount(active_joints, v));
+      }
+      for (int m = 1; m <= max_order + 1; ++m) {
+        point_derivatives[std::size_t(m)].setZero(3, internal::multisetCount(active_joints, m));
       }
     }
   }

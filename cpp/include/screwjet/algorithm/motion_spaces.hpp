@@ -1,0 +1,225 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Motion spaces (MATH.md §7.3): the Lie closure of a set of screws with Hervé's classification
+// of the displacement subgroup it generates, and the motion space of a chain at q.
+#pragma once
+
+#include <Eigen/SVD>
+#include <optional>
+#include <vector>
+
+#include "screwjet/algorithm/screw_derivatives.hpp"
+#include "screwjet/core/errors.hpp"
+#include "screwjet/core/se3.hpp"
+
+namespace screwjet {
+
+/// Hervé's displacement subgroups of SE(3).
+enum class SubgroupKind {
+  Identity,
+  Revolute,
+  Prismatic,
+  Helical,
+  PlanarTranslation,
+  Cylindrical,
+  Translation,
+  Spherical,
+  Planar,
+  PseudoPlanar,
+  Schoenflies,
+  Euclidean  ///< all of SE(3)
+};
+
+inline const char* subgroupName(SubgroupKind k) {
+  static const char* const names[] = {"identity",    "revolute",    "prismatic",
+                                      "helical",     "planar_translation", "cylindrical",
+                                      "translation", "spherical",   "planar",
+                                      "pseudo_planar", "schoenflies", "se3"};
+  return names[int(k)];
+}
+
+/// The smallest Lie subalgebra of se(3) containing a set of screws, and its subgroup.
+template <typename S>
+struct LieClosureTpl {
+  int dim = 0;
+  Matrix6X<S> basis;  ///< orthonormal (6 x dim)
+  SubgroupKind kind = SubgroupKind::Identity;
+  int rotation_rank = 0;                 ///< rank of the angular parts
+  std::optional<Vector3<S>> direction;   ///< axis (revolute, helical, prismatic, cylindrical, schoenflies)
+  std::optional<Vector3<S>> point;       ///< on the axis, closest to the origin
+  std::optional<S> pitch;                ///< helical; planar (0) and pseudo_planar
+  std::optional<Vector3<S>> normal;      ///< planar_translation, planar, pseudo_planar
+  std::optional<Vector3<S>> centre;      ///< spherical
+};
+
+namespace internal {
+
+// Orthonormal basis of the column span: singular values above tol * scale (scale < 0: the
+// largest singular value, a relative tolerance).
+template <typename S>
+Matrix6X<S> rangeBasis(const Matrix6X<S>& M, S tol, S scale = S(-1)) {
+  if (M.cols() == 0) return Matrix6X<S>(6, 0);
+  using MatrixX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  const Eigen::JacobiSVD<MatrixX> svd(MatrixX(M), Eigen::ComputeThinU);
+  const auto& s = svd.singularValues();
+  const S ref = scale < S(0) ? s(0) : scale;
+  if (!(ref > S(0)) || s(0) == S(0)) return Matrix6X<S>(6, 0);
+  int r = 0;
+  while (r < s.size() && s(r) > tol * ref) ++r;
+  return svd.matrixU().leftCols(r);
+}
+
+// +v or -v, whichever has its first clearly nonzero coordinate positive (a canonical sign).
+template <typename S>
+Vector3<S> canonicalSign(const Vector3<S>& v) {
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(v(k)) > S(1e-12)) return v(k) < S(0) ? Vector3<S>(-v) : v;
+  }
+  return v;
+}
+
+}  // namespace internal
+
+/// \brief The Lie closure of `screws` (6 x n) and its subgroup (Hervé), MATH.md §7.3: an
+/// orthonormal basis of the span, grown by the brackets of basis pairs until the dimension
+/// stops. Classification by the dimension d and the angular rank r_w: d = 1 prismatic
+/// (r_w = 0), revolute or helical (pitch h = w.v / |w|^2); d = 2 planar_translation or
+/// cylindrical; d = 3 translation, spherical (r_w = 3) or planar / pseudo_planar (r_w = 1);
+/// d = 4 schoenflies; d = 6 se3.
+/// \param[in] tol  relative tolerance of every rank decision (see the Python docstring).
+/// \throws std::invalid_argument for non-finite input, or if the numerical closure is not a
+///         subalgebra (only when tol does not fit the noise of the input).
+/// \note allocates (small dense SVDs).
+template <typename S>
+LieClosureTpl<S> lieClosure(const Matrix6X<S>& screws, S tol = S(1e-9)) {
+  if (!screws.allFinite()) internal::fail("screws: contains NaN or inf");
+  if (!(tol > S(0) && tol < S(1))) internal::fail("tol: expected a number in (0, 1), got ", tol);
+  Matrix6X<S> B = internal::rangeBasis<S>(screws, tol);
+  while (B.cols() > 0 && B.cols() < 6) {
+    const Eigen::Index d = B.cols();
+    Matrix6X<S> brackets(6, d * (d - 1) / 2);
+    Eigen::Index c = 0;
+    for (Eigen::Index i = 0; i < d; ++i)
+      for (Eigen::Index j = i + 1; j < d; ++j) brackets.col(c++) = lieBracket(B.col(i), B.col(j));
+    const Matrix6X<S> outside = brackets - B * (B.transpose() * brackets);
+    const Matrix6X<S> added = internal::rangeBasis<S>(outside, tol, S(1));
+    if (added.cols() == 0) break;
+    Matrix6X<S> both(6, d + added.cols());
+    both << B, added;
+    B = internal::rangeBasis<S>(both, tol, S(1));
+    if (B.cols() <= d) break;
+  }
+  LieClosureTpl<S> out;
+  out.dim = int(B.cols());
+  out.basis = B;
+  const int d = out.dim;
+  if (d == 0) return out;
+  using MatrixX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  const Eigen::JacobiSVD<MatrixX> svd(MatrixX(B.topRows(3)), Eigen::ComputeFullV);
+  int rw = 0;
+  while (rw < svd.singularValues().size() && svd.singularValues()(rw) > tol) ++rw;
+  out.rotation_rank = rw;
+  const Matrix6X<S> G = B * svd.matrixV().leftCols(rw);       // combinations with a rotation
+  const Matrix6X<S> T = B * svd.matrixV().rightCols(d - rw);  // pure translations
+  auto unit = [](const Vector3<S>& x) { return Vector3<S>(x / x.norm()); };
+  auto inconsistent = [&](const char* why) {
+    internal::fail("the numerical closure (dimension ", d, ", angular rank ", rw,
+                   ") is not a subalgebra of se(3)", why, "; the tolerance ", tol,
+                   " does not fit the noise of the input");
+  };
+  // The rotation generator (w, v), its pitch (zero within tol) and the axis' foot point.
+  auto generator = [&](S& h) {
+    const Vector3<S> w = G.col(0).template head<3>(), v = G.col(0).template tail<3>();
+    const S ww = w.squaredNorm();
+    h = w.dot(v) / ww;
+    const S scale = std::max(S(1), v.norm() / std::sqrt(ww));
+    if (std::abs(h) <= tol * scale) h = S(0);
+    return std::make_pair(w, Vector3<S>(w.cross(v) / ww));
+  };
+  S h = 0;
+  if (d == 1 && rw == 0) {
+    out.kind = SubgroupKind::Prismatic;
+    out.direction = internal::canonicalSign<S>(unit(B.col(0).template tail<3>()));
+  } else if (d == 1) {
+    const auto [w, p] = generator(h);
+    out.kind = h == S(0) ? SubgroupKind::Revolute : SubgroupKind::Helical;
+    out.direction = internal::canonicalSign<S>(unit(w));
+    out.point = p;
+    out.pitch = h;
+  } else if (d == 2 && rw == 0) {
+    out.kind = SubgroupKind::PlanarTranslation;
+    out.normal = internal::canonicalSign<S>(
+        unit(T.col(0).template tail<3>().cross(T.col(1).template tail<3>())));
+  } else if (d == 2 && rw == 1) {
+    const auto [w, p] = generator(h);
+    if (unit(w).cross(unit(T.col(0).template tail<3>())).norm() > std::sqrt(tol)) {
+      inconsistent(" (the translation is not along the axis)");
+    }
+    out.kind = SubgroupKind::Cylindrical;
+    out.direction = internal::canonicalSign<S>(unit(w));
+    out.point = p;
+  } else if (d == 3 && rw == 0) {
+    out.kind = SubgroupKind::Translation;
+  } else if (d == 3 && rw == 3) {
+    // v_i = c x w_i = -skew(w_i) c for every basis screw: least squares for the centre c.
+    Eigen::Matrix<S, 9, 3> A;
+    Eigen::Matrix<S, 9, 1> rhs;
+    for (int i = 0; i < 3; ++i) {
+      A.template middleRows<3>(3 * i) = -skew(B.col(i).template head<3>());
+      rhs.template segment<3>(3 * i) = B.col(i).template tail<3>();
+    }
+    const Vector3<S> c = A.jacobiSvd(Eigen::ComputeFullU | Eigen::ComputeFullV).solve(rhs);
+    if ((A * c - rhs).norm() > std::sqrt(tol)) inconsistent(" (the rotations share no point)");
+    out.kind = SubgroupKind::Spherical;
+    out.centre = c;
+  } else if (d == 3 && rw == 1) {
+    const auto [w, p] = generator(h);
+    (void)p;
+    const Vector3<S> u = unit(w);
+    for (Eigen::Index k = 0; k < T.cols(); ++k) {
+      if (std::abs(u.dot(unit(T.col(k).template tail<3>()))) > std::sqrt(tol)) {
+        inconsistent(" (the translations are not normal to the rotation axis)");
+      }
+    }
+    out.kind = h == S(0) ? SubgroupKind::Planar : SubgroupKind::PseudoPlanar;
+    out.normal = internal::canonicalSign<S>(u);
+    out.pitch = h;
+  } else if (d == 4 && rw == 1) {
+    out.kind = SubgroupKind::Schoenflies;
+    out.direction = internal::canonicalSign<S>(unit(G.col(0).template head<3>()));
+  } else if (d == 6) {
+    out.kind = SubgroupKind::Euclidean;
+  } else {
+    inconsistent("");
+  }
+  return out;
+}
+
+/// \brief Orthonormal basis (6 x dim) of the span of the spatial joint screws S_i(q) and
+/// their partial derivatives up to `order` (MATH.md §4, §7.3). It lies in the Lie closure of
+/// the joint screws but can be smaller: the derivatives only hold brackets with screws of
+/// earlier joints on the left. \note allocates.
+template <typename S, typename Derived>
+Matrix6X<S> motionSpace(const ChainTpl<S>& chain,
+                        const Eigen::MatrixBase<Derived>& q,
+                        int order,
+                        S tol = S(1e-9)) {
+  if (order < 0 || order > kMaxOrder) internal::fail("order must be in 0..", kMaxOrder, "; got ", order);
+  DataTpl<S> data(chain, order, Frame::Spatial);
+  if (order == 0) {
+    computeJointScrews(chain, data, q);
+  } else {
+    computeScrewDerivatives(chain, data, q, order);
+  }
+  Eigen::Index cols = 0;
+  for (int v = 0; v <= order; ++v) cols += data.derivatives[std::size_t(v)].cols();
+  Matrix6X<S> all(6, cols);
+  Eigen::Index c = 0;
+  for (int v = 0; v <= order; ++v) {
+    const auto& block = data.derivatives[std::size_t(v)];
+    all.middleCols(c, block.cols()) = block;
+    c += block.cols();
+  }
+  return internal::rangeBasis<S>(all, tol);
+}
+
+}  // namespace screwjet
