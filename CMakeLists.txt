@@ -84,6 +84,10 @@ if(SCREWJET_BUILD_TESTS)
   add_subdirectory(tests/cpp)
 endif()
 
+if(SCREWJET_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
+
 if(SCREWJET_BUILD_PYTHON)
   add_subdirectory(python)
 endif()

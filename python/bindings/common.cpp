@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace screwjet::python {
@@ -108,6 +109,22 @@ int parseBody(const py::handle& body, int n) {
   return int(r);
 }
 
+// max_bytes argument: None -> the memory limit; else a non-negative int or float byte count.
+std::size_t parseMaxBytes(const py::object& max_bytes) {
+  if (max_bytes.is_none()) return memoryLimit();
+  double bytes = -1;
+  if (!py::isinstance<py::bool_>(max_bytes) &&
+      (PyIndex_Check(max_bytes.ptr()) || PyFloat_Check(max_bytes.ptr()))) {
+    bytes = py::float_(max_bytes).cast<double>();
+  }
+  if (!(bytes >= 0) || !std::isfinite(bytes)) {
+    throw py::value_error("max_bytes: expected None (the memory limit) or a non-negative byte "
+                          "count, got " + std::string(py::repr(max_bytes)));
+  }
+  const long double cap = (long double)std::numeric_limits<std::size_t>::max();
+  return (long double)bytes >= cap ? std::numeric_limits<std::size_t>::max() : std::size_t(bytes);
+}
+
 int checkThreads(int num_threads) {
   if (num_threads < 1 || num_threads > 1024) {
     throw py::value_error("num_threads: expected an int in 1..1024, got " +
@@ -144,12 +161,31 @@ std::unique_ptr<FkData> makeWorkspace<FkData>(const Chain& chain, const Workspac
   return std::make_unique<FkData>(chain, std::get<1>(key), std::get<2>(key), memoryLimit());
 }
 
+// DynamicsData keys: (Spatial, k, -1) for time derivatives of tau up to k (k = 0: the plain
+// motion equations), (Body, v, -1) for mass-matrix derivatives of order v.
+template <>
+std::unique_ptr<DynamicsData> makeWorkspace<DynamicsData>(const Chain& chain, const WorkspaceKey& key) {
+  const bool derivatives = Frame(std::get<0>(key)) == Frame::Body;
+  const int order = std::get<1>(key);
+  return std::make_unique<DynamicsData>(chain, derivatives ? 0 : order, derivatives ? order : 0);
+}
+
 std::size_t workspaceBytes(const Data& w) {
   return Data::estimateBytes(w.active_joints, w.max_order, w.frame);
 }
 
 std::size_t workspaceBytes(const TimeData& w) {
   return std::size_t(w.num_joints) * std::size_t(w.max_order + 1) * 3 * 6 * sizeof(double);
+}
+
+std::size_t workspaceBytes(const DynamicsData& w) {
+  const std::size_t n = std::size_t(w.num_joints);
+  std::size_t bytes = (n * 3 * 36 + n * 12 * 6 + 5 * n * n) * sizeof(double);
+  bytes += std::size_t(w.max_order + 2) * (2 * 6 * n + 6 * n + 3 * 36) * sizeof(double);
+  for (const auto& b : w.bodies) bytes += Data::estimateBytes(b.active_joints, b.max_order, b.frame);
+  for (const auto& m : w.mass_derivatives) bytes += std::size_t(m.size()) * sizeof(double);
+  for (const auto& m : w.weighted) bytes += std::size_t(m.size()) * sizeof(double);
+  return bytes;
 }
 
 std::size_t workspaceBytes(const FkData& w) {

@@ -55,6 +55,10 @@ int parseBody(const py::handle& body, int n);
 
 int checkThreads(int num_threads);
 
+/// max_bytes argument of the dense exports: None -> the memory limit, else a non-negative
+/// int or float byte count; anything else is a ValueError.
+std::size_t parseMaxBytes(const py::object& max_bytes);
+
 /// Raises ValueError before anything is allocated when the workspace of (active joints,
 /// order, frame) plus `output_bytes` would exceed the memory limit.
 void checkWorkspace(int active, int order, Frame frame, long double output_bytes);
@@ -70,6 +74,7 @@ std::unique_ptr<W> makeWorkspace(const Chain& chain, const WorkspaceKey& key);
 std::size_t workspaceBytes(const Data& w);
 std::size_t workspaceBytes(const TimeData& w);
 std::size_t workspaceBytes(const FkData& w);
+std::size_t workspaceBytes(const DynamicsData& w);
 
 /// The immutable chain plus pools of workspaces (Data, TimeData, FkData): a call takes one
 /// (or builds it), uses it with the GIL released, and gives it back, so concurrent calls on
@@ -134,7 +139,7 @@ class PyChain {
   using FreeList = std::map<WorkspaceKey, std::vector<std::unique_ptr<W>>>;
   struct Pools {
     std::mutex mutex;
-    std::tuple<FreeList<Data>, FreeList<TimeData>, FreeList<FkData>> free;
+    std::tuple<FreeList<Data>, FreeList<TimeData>, FreeList<FkData>, FreeList<DynamicsData>> free;
     std::size_t bytes = 0;  // kept within memoryLimit()
     template <typename W>
     FreeList<W>& get() {
@@ -199,5 +204,6 @@ void exposeKinematics(py::module_& m);
 void exposeDerivatives(py::module_& m);
 void exposeTime(py::module_& m);
 void exposeTaylor(py::module_& m);
+void exposeDynamics(py::module_& m);
 
 }  // namespace screwjet::python

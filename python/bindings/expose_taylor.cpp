@@ -30,7 +30,7 @@ struct FkDerivatives {
   }
 
   py::array_t<double> dense(const py::object& max_bytes) const {
-    const std::size_t limit = max_bytes.is_none() ? memoryLimit() : std::size_t(std::max<long long>(0, max_bytes.cast<long long>()));
+    const std::size_t limit = parseMaxBytes(max_bytes);
     long double count = 16 * (long double)(batch >= 0 ? std::max<py::ssize_t>(batch, 1) : 1);
     for (int k = 0; k < order; ++k) count *= dof;
     if (count * sizeof(double) > (long double)limit) {
@@ -109,8 +109,14 @@ dense() : the (4, 4, n, ..., n) tensor.)doc")
         const int body = parseBody(body_obj, n);
         const int active = body < 0 ? n : body + 1;
         const std::int64_t mcols = internal::multisetCount(active, order);
-        if ((long double)mcols * 16 * 8 * (long double)q.count() > (long double)memoryLimit()) {
-          throw py::value_error("fk_derivatives: the result exceeds the memory limit; lower the order");
+        const long double bytes =
+            (long double)mcols * 16 * 8 * (long double)std::max<py::ssize_t>(q.count(), 1);
+        if (bytes > (long double)memoryLimit()) {
+          std::ostringstream os;
+          os << "fk_derivatives: the order-" << order << " derivatives of " << active
+             << " joints need " << bytes << " bytes, over the memory limit of " << memoryLimit()
+             << " bytes; lower the order or raise screwjet.set_memory_limit";
+          throw py::value_error(os.str());
         }
         std::vector<py::ssize_t> shape{4, 4, py::ssize_t(mcols)};
         if (q.batch >= 0) shape.insert(shape.begin(), q.batch);

@@ -23,4 +23,5 @@ Conventions: screws (w, v), angular first; frames 'spatial' | 'body' | 'hybrid'.
   exposeDerivatives(m);
   exposeTime(m);
   exposeTaylor(m);
+  exposeDynamics(m);
 }

@@ -1,120 +1,155 @@
-"""The ``screwjet`` command: a kinematic report on an embedded robot.
+"""The ``screwjet`` command: kinematic reports and derivative sweeps.
 
-``screwjet`` (or ``python -m screwjet``) prints, for the Panda at its ready configuration:
-the tip pose, the spatial Jacobian, the number of distinct derivative entries per order,
-and how each order agrees with a central finite difference of the order below.
+``screwjet`` (or ``python -m screwjet``) prints the report on the Panda at its ready
+configuration: the tip pose, the spatial Jacobian, the number of distinct derivative entries
+per order and how each order agrees with a central finite difference of the order below,
+the derivative norms, twist and tip derivatives along a sample motion and the mechanism
+findings. The commands:
+
+- ``screwjet report ROBOT_OR_URDF [--base LINK] [--tip LINK] [--order K] [--q ...]
+  [--out DIR] [--json]``: the report (text, or JSON with ``--json``); with ``--out`` also
+  ``report.txt`` (or ``report.json``) and the PNG plots in DIR;
+- ``screwjet sweep ROBOT_OR_URDF --samples N [--order K] [--seed S] [--out PATH]``:
+  derivative statistics over N random configurations within the joint limits, as a CSV.
+
+ROBOT is one of :data:`screwjet.models.NAMES`; errors print one line and exit with 2.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 
 from . import _core, models
+from .report import FD_CHECK_BYTES, build_report, finite_difference_check, resolve, sweep
+from .report import write_plots as _write_plots
 
-ROBOTS: dict[str, tuple[Callable[[], _core.Chain], np.ndarray]] = {
-    "panda": (models.panda, models.PANDA_READY),
-}
-
-
-#: The finite-difference check uses dense tensors; it is skipped above this size per tensor.
-FD_CHECK_BYTES = 64 * 2**20
+COMMANDS = ("report", "sweep")
 
 
 class CliError(Exception):
     """An error reported as one line on stderr with exit status 2."""
 
 
-def finite_difference_check(
-    chain: _core.Chain, q: np.ndarray, order: int, frame: str, step: float = 1e-5
-) -> float:
-    """Largest relative gap between the order-v tensor and the central difference of order v-1.
-
-    D_v[:, i, a_1..a_{v-1}, j] is compared with (D_{v-1}(q + h e_j) - D_{v-1}(q - h e_j)) / 2h,
-    relative to the largest entry of D_v (the difference has an O(h^2) error).
-    """
-
-    def lower(x: np.ndarray) -> np.ndarray:
-        if order == 1:
-            return _core.jacobian(chain, x, frame)
-        return _core.jacobian_derivative(chain, x, order - 1, frame)
-
-    exact = _core.jacobian_derivative(chain, q, order, frame)
-    approx = np.empty_like(exact)
-    for j in range(chain.dof):
-        e = np.zeros(chain.dof)
-        e[j] = step
-        approx[..., j] = (lower(q + e) - lower(q - e)) / (2 * step)
-    scale = max(float(np.abs(exact).max()), 1e-300)
-    return float(np.abs(exact - approx).max() / scale)
-
-
-def report(robot: str, q: np.ndarray | None, max_order: int) -> str:
-    """The text of the report (see the module docstring)."""
-    if robot not in ROBOTS:
-        raise CliError(f"unknown robot '{robot}'; expected one of: {', '.join(sorted(ROBOTS))}")
-    if not 1 <= max_order <= _core.MAX_ORDER:
-        raise CliError(f"--order must be in 1..{_core.MAX_ORDER}, got {max_order}")
-    make, ready = ROBOTS[robot]
-    chain = make()
-    q = ready if q is None else q
-    if q.shape != (chain.dof,):
-        raise CliError(f"--q needs {chain.dof} joint values for {robot}, got {q.size}")
-    lines = []
-    with np.printoptions(precision=5, suppress=True, linewidth=110):
-        lines.append(f"screwjet {_core.__version__}: {robot}, {chain.dof} joints ({chain!r})")
-        lines.append(f"q = {q}")
-        lines.append("\ntip pose fk(q) (4 x 4, metres):")
-        lines.append(str(_core.fk(chain, q)))
-        lines.append("\nspatial Jacobian (6 x n, rows w_x w_y w_z v_x v_y v_z):")
-        lines.append(str(_core.jacobian(chain, q, "spatial")))
-        sv = np.linalg.svd(_core.jacobian(chain, q, "spatial"), compute_uv=False)
-        lines.append(f"singular values: {sv}")
-    lines.append("\nderivatives of the joint screws (distinct nonzero entries per order, and the")
-    lines.append("relative gap to a central finite difference of the order below, h = 1e-5):")
-    lines.append(f"{'order':>5} {'spatial':>9} {'body':>9} {'hybrid':>9}   fd gap (s/b/h)")
-    for v in range(1, max_order + 1):
-        counts = [_core.entry_count(chain.dof, v, f) for f in ("spatial", "body", "hybrid")]
-        if 8 * 6 * chain.dof ** (v + 1) <= FD_CHECK_BYTES:
-            gaps = [finite_difference_check(chain, q, v, f) for f in ("spatial", "body", "hybrid")]
-            check = " ".join(f"{g:.1e}" for g in gaps)
-        else:
-            check = "(dense tensor too large for the check)"
-        lines.append(f"{v:>5} {counts[0]:>9} {counts[1]:>9} {counts[2]:>9}   {check}")
-    return "\n".join(lines)
+def report(robot: str, q: np.ndarray | None, max_order: int, base=None, tip=None) -> str:
+    """The text of the report on ``robot`` (a model name or a URDF) at q."""
+    return build_report(resolve(robot, base, tip), q, max_order).text
 
 
 def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(
-        prog="screwjet", description="Kinematic report on an embedded robot model."
+        prog="screwjet",
+        description="Kinematic report (or derivative sweep) on an embedded robot model or a URDF.",
+        epilog=f"robots: {', '.join(models.NAMES)}, or a URDF file",
     )
-    parser.add_argument("command", nargs="?", default="report", help="'report' (may be omitted)")
-    parser.add_argument("robot", nargs="?", default=None, help="robot model (default: panda)")
-    parser.add_argument("--order", type=int, default=4, help="highest derivative order (4)")
-    parser.add_argument("--q", type=float, nargs="+", help="joint values (default: ready pose)")
+    parser.add_argument(
+        "command", nargs="?", default="report", help="'report' (default, may be omitted) or 'sweep'"
+    )
+    parser.add_argument(
+        "robot", nargs="?", default=None, help="robot model name or URDF file (default: panda)"
+    )
+    parser.add_argument("--base", help="URDF: base link (default: the root link)")
+    parser.add_argument(
+        "--tip", help="URDF: tip link (default: the last link before the tree branches)"
+    )
+    parser.add_argument(
+        "--order", type=int, default=None, help="highest derivative order (report: 4, sweep: 3)"
+    )
+    parser.add_argument("--q", type=float, nargs="+", help="joint values (default: reference pose)")
+    parser.add_argument("--out", help="report: directory for report and plots; sweep: CSV path")
+    parser.add_argument("--json", action="store_true", help="report: JSON instead of text")
+    parser.add_argument("--samples", type=int, default=None, help="sweep: configurations (100)")
+    parser.add_argument("--seed", type=int, default=0, help="sweep: random seed (0)")
+    parser.add_argument("--no-progress", action="store_true", help="sweep: no progress bar")
     args = parser.parse_args(argv)
     # `screwjet panda`: a single positional that is not a command names the robot.
-    if args.command != "report":
+    if args.command not in COMMANDS:
         if args.robot is not None:
             parser.error(
-                f"argument command: invalid choice: {args.command!r} (choose from 'report')"
+                f"argument command: invalid choice: {args.command!r} "
+                f"(choose from {', '.join(repr(c) for c in COMMANDS)})"
             )
         args.command, args.robot = "report", args.command
     if args.robot is None:
         args.robot = "panda"
+    if args.order is None:
+        args.order = 4 if args.command == "report" else 3
+    if args.command == "report" and args.samples is not None:
+        parser.error("--samples applies to 'sweep'")
+    if args.command == "sweep":
+        if args.json:
+            parser.error("--json applies to 'report'")
+        if args.q is not None:
+            parser.error("--q applies to 'report'")
+        if args.samples is None:
+            args.samples = 100
     return args
+
+
+def _run(args: argparse.Namespace) -> int:
+    if not 1 <= args.order <= _core.MAX_ORDER:
+        raise CliError(f"--order must be in 1..{_core.MAX_ORDER}, got {args.order}")
+    target = resolve(args.robot, args.base, args.tip)
+    if args.command == "sweep":
+        path = sweep(
+            target, args.samples, args.order, args.seed, args.out, progress=not args.no_progress
+        )
+        print(f"wrote {path} ({args.samples} configurations, orders 1..{args.order})")
+        return 0
+    q = None if args.q is None else np.asarray(args.q, dtype=float)
+    rep = build_report(target, q, args.order)
+    written = []
+    if args.out is not None:
+        out = Path(args.out)
+        if out.exists() and not out.is_dir():
+            raise CliError(f"--out: '{out}' exists and is not a directory")
+        q_used = np.asarray(rep.data["q"])
+        written = _write_plots(target, q_used, args.order, out)
+        name = "report.json" if args.json else "report.txt"
+        written.insert(0, out / name)
+        rep.data["files"] = [str(p) for p in written]
+        body = json.dumps(rep.data, indent=2) if args.json else rep.text + _files(written)
+        (out / name).write_text(body + "\n", encoding="utf-8")
+    if args.json:
+        print(json.dumps(rep.data, indent=2))
+    else:
+        print(rep.text + _files(written))
+    return 0
+
+
+def _files(paths) -> str:
+    if not paths:
+        return ""
+    return "\n\nfiles:\n" + "\n".join(f"  {p}" for p in paths)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``screwjet`` and ``python -m screwjet``; returns the exit status."""
     args = parse_args(argv)
     try:
-        q = None if args.q is None else np.asarray(args.q, dtype=float)
-        print(report(args.robot, q, args.order))
-    except (CliError, ValueError) as error:
-        print(f"screwjet: error: {error}", file=sys.stderr)
+        return _run(args)
+    except BrokenPipeError:  # `screwjet | head`: the reader left
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
+    except (CliError, ValueError, ImportError, OSError) as error:
+        message = str(error).splitlines()[0] if str(error) else type(error).__name__
+        print(f"screwjet: error: {message}", file=sys.stderr)
         return 2
-    return 0
+
+
+__all__ = [
+    "COMMANDS",
+    "FD_CHECK_BYTES",
+    "CliError",
+    "finite_difference_check",
+    "main",
+    "parse_args",
+    "report",
+]

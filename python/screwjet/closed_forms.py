@@ -63,6 +63,8 @@ def twist_derivatives_closed_form(
     (k + 1, 6) array, row m = d^m V / dt^m: the same quantity as
     :func:`screwjet.twist_derivatives`, computed from the partial-derivative tensors.
     """
+    if not isinstance(chain, Chain):
+        raise ValueError(f"chain: expected a screwjet.Chain, got {type(chain).__name__}")
     qs = np.asarray(qs, dtype=float)
     if qs.ndim != 2 or qs.shape[1] != chain.dof:
         raise ValueError(f"qs: expected shape (k + 2, {chain.dof}), got {qs.shape}")

@@ -17,6 +17,21 @@ ROW = re.compile(r"^\s*(\d+)\s+(\d+)\s+(\d+)\s+(\d+)\s+(\S+) (\S+) (\S+)\s*$")
 READY = np.array([0, -math.pi / 4, 0, -3 * math.pi / 4, 0, math.pi / 2, math.pi / 4])
 
 
+SMALL_URDF = """<robot name="arm">
+  <link name="base"/><link name="l1"/><link name="l2"/><link name="tool"/>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/>
+    <limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0 0 0.2" rpy="1.5707963 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="j3" type="prismatic"><parent link="l2"/><child link="tool"/>
+    <origin xyz="0.4 0 0"/><axis xyz="1 0 0"/>
+    <limit lower="0" upper="0.3" effort="1" velocity="1"/></joint>
+</robot>
+"""
+
+
 def run(*args, timeout=60):
     return subprocess.run(
         [sys.executable, "-m", "screwjet", *args],
@@ -136,9 +151,65 @@ class TestErrors:
         assert len(lines) == 1, r.stderr
         assert re.fullmatch(r"screwjet: error: " + pattern, lines[0]), lines[0]
 
-    @pytest.mark.parametrize("args", [("report", "ur5"), ("ur5",)])
+    @pytest.mark.parametrize("args", [("report", "abb"), ("abb",), ("sweep", "abb")])
     def test_unknown_robot(self, args):
-        self.assert_one_line_error(run(*args), r"unknown robot 'ur5'; expected one of: panda")
+        self.assert_one_line_error(
+            run(*args),
+            r"unknown robot 'abb'; expected one of: bennett, four_bar, iiwa14, panda, puma560, "
+            r"stanford, ur5 or a URDF file",
+        )
+
+    def test_missing_urdf_file(self, tmp_path):
+        self.assert_one_line_error(
+            run("report", str(tmp_path / "none.urdf")), r"cannot read URDF file '.*none\.urdf'.*"
+        )
+
+    def test_malformed_urdf_file(self, tmp_path):
+        f = tmp_path / "bad.urdf"
+        f.write_text("<robot><link name='a'>")
+        self.assert_one_line_error(run("report", str(f)), r"malformed URDF XML: .*")
+
+    def test_unknown_tip_link(self, tmp_path):
+        f = tmp_path / "arm.urdf"
+        f.write_text(SMALL_URDF)
+        self.assert_one_line_error(
+            run("report", str(f), "--tip", "nope"), r"unknown tip link 'nope'"
+        )
+
+    def test_base_with_a_model(self):
+        self.assert_one_line_error(
+            run("report", "ur5", "--base", "x"),
+            r"--base and --tip apply to URDF files, not to the model 'ur5'",
+        )
+
+    def test_sweep_of_a_loop(self, tmp_path):
+        self.assert_one_line_error(
+            run("sweep", "four_bar", "--out", str(tmp_path)),
+            r"sweep needs a serial robot; 'four_bar' is a closed loop",
+        )
+
+    def test_sweep_samples(self, tmp_path):
+        self.assert_one_line_error(
+            run("sweep", "ur5", "--samples", "0", "--out", str(tmp_path)),
+            r"--samples must be at least 1, got 0",
+        )
+
+    def test_out_is_a_file(self, tmp_path):
+        f = tmp_path / "x"
+        f.write_text("")
+        self.assert_one_line_error(
+            run("report", "ur5", "--order", "1", "--out", str(f)),
+            r"--out: '.*' exists and is not a directory",
+        )
+
+    def test_missing_matplotlib(self, tmp_path, monkeypatch, capsys):
+        monkeypatch.setitem(sys.modules, "matplotlib", None)
+        assert cli.main(["report", "ur5", "--order", "1", "--out", str(tmp_path)]) == 2
+        err = capsys.readouterr().err.strip()
+        assert (
+            err == "screwjet: error: the report plots need matplotlib: "
+            "pip install 'screwjet[report]'"
+        )
 
     @pytest.mark.parametrize("order", ["0", "-1", str(sj.MAX_ORDER + 1)])
     def test_order_out_of_range(self, order):
@@ -162,3 +233,146 @@ class TestErrors:
         assert r.returncode == 2
         assert "Traceback" not in r.stderr
         assert "invalid choice: 'bogus'" in r.stderr
+
+
+def png_size(path):
+    """(width, height) from a PNG's IHDR chunk; asserts the signature."""
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    assert data[12:16] == b"IHDR"
+    return int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
+
+
+class TestReportFiles:
+    PLOTS = ("taylor_error.png", "singular_values.png", "tip_derivatives.png")
+
+    @pytest.fixture(scope="class")
+    def out(self, tmp_path_factory):
+        out = tmp_path_factory.mktemp("report")
+        r = run("report", "panda", "--out", str(out), timeout=120)
+        assert r.returncode == 0, r.stderr
+        return out, r
+
+    def test_report_text_and_plots(self, out):
+        out, r = out
+        text = (out / "report.txt").read_text()
+        assert text.startswith(f"screwjet {sj.__version__}: panda, 7 joints")
+        assert "mechanism findings:" in text
+        assert "tip point (classical)" in text
+        for name in self.PLOTS:
+            f = out / name
+            assert f.stat().st_size > 20_000, name  # a real figure, not an empty canvas
+            w, h = png_size(f)
+            assert 600 <= w <= 2000, (name, w, h)
+            assert 400 <= h <= 2000, (name, w, h)
+            assert str(f) in r.stdout
+        # the stdout table is unchanged
+        assert [row[0] for row in table_rows(r.stdout)] == [1, 2, 3, 4]
+
+    def test_fitted_taylor_slopes_show_the_order(self):
+        from screwjet import report
+
+        chain = sj.models.panda()
+        steps = np.logspace(-2, 0, 21)
+        _, errors = report.taylor_errors(chain, READY, 4, steps)
+        slopes = [report.fitted_slope(steps, e) for e in errors]
+        np.testing.assert_allclose(slopes, [2, 3, 4, 5], atol=0.15)
+
+    def test_json(self, tmp_path):
+        import json
+
+        r = run("report", "ur5", "--order", "2", "--json", "--out", str(tmp_path))
+        assert r.returncode == 0, r.stderr
+        data = json.loads(r.stdout)
+        assert data == json.loads((tmp_path / "report.json").read_text())
+        assert (data["robot"], data["dof"]) == ("ur5", 6)
+        np.testing.assert_allclose(data["pose"], sj.fk(sj.models.ur5(), sj.models.UR5_HOME))
+        assert [d["order"] for d in data["derivatives"]] == [1, 2]
+        assert data["derivatives"][1]["entries"]["spatial"] == math.comb(7, 3)
+        assert data["findings"]["rank"] == 6
+
+    @pytest.mark.parametrize("name", ["iiwa14", "puma560", "stanford", "ur5"])
+    def test_every_model(self, name, capsys):
+        assert cli.main(["report", name, "--order", "2"]) == 0
+        out = capsys.readouterr().out
+        assert out.startswith(f"screwjet {sj.__version__}: {name}")
+        assert all(g < 1e-6 for row in table_rows(out) for g in row[4:])
+
+    @pytest.mark.parametrize("name", ["four_bar", "bennett"])
+    def test_mechanisms(self, name, capsys):
+        assert cli.main(["report", name]) == 0
+        out = capsys.readouterr().out
+        assert "local mobility" in out
+        assert "regular, DOF 1" in out
+
+    def test_singular_configuration_findings(self, capsys):
+        # UR5 stretched out (q = 0): elbow and wrist singular
+        assert cli.main(["report", "ur5", "--order", "2", "--q", "0", "0", "0", "0", "0", "0"]) == 0
+        out = capsys.readouterr().out
+        assert "rank of J: 5 of 6" in out
+        assert "singular: the tip cannot take 1 twist direction(s)" in out
+
+    def test_urdf_report(self, tmp_path, capsys):
+        f = tmp_path / "arm.urdf"
+        f.write_text(SMALL_URDF)
+        assert cli.main(["report", str(f), "--order", "2", "--out", str(tmp_path / "o")]) == 0
+        out = capsys.readouterr().out
+        assert "arm (base -> tool)" in out
+        assert all((tmp_path / "o" / name).is_file() for name in self.PLOTS)
+
+
+class TestSweep:
+    def test_csv_is_complete(self, tmp_path):
+        import csv
+
+        r = run("sweep", "panda", "--samples", "70", "--order", "2", "--out", str(tmp_path))
+        assert r.returncode == 0, r.stderr
+        path = tmp_path / "panda_sweep.csv"
+        assert r.stdout.strip() == f"wrote {path} (70 configurations, orders 1..2)"
+        with path.open() as fh:
+            rows = list(csv.reader(fh))
+        header, body = rows[0], rows[1:]
+        assert header[:8] == ["sample", "q0", "q1", "q2", "q3", "q4", "q5", "q6"]
+        assert len(header) == 1 + 7 + 4 + 2 * 6
+        assert [int(row[0]) for row in body] == list(range(70))
+        assert all(len(row) == len(header) for row in body)
+        Q = np.array([[float(x) for x in row[1:8]] for row in body])
+        lim = sj.models.PANDA_LIMITS
+        assert np.all((Q >= lim[:, 0]) & (Q <= lim[:, 1]))
+        # spot check a row against the library
+        k = 37
+        sv = np.linalg.svd(sj.jacobian(sj.models.panda(), Q[k]), compute_uv=False)
+        assert float(body[k][8]) == pytest.approx(sv.min(), rel=1e-8)
+        d2 = sj.screw_derivatives(sj.models.panda(), Q[k], 2, "body").values
+        assert float(body[k][header.index("norm_body_2")]) == pytest.approx(
+            np.linalg.norm(d2), rel=1e-8
+        )
+        assert [p.name for p in tmp_path.iterdir()] == ["panda_sweep.csv"]  # no temp file
+
+    def test_explicit_file_and_urdf(self, tmp_path):
+        f = tmp_path / "arm.urdf"
+        f.write_text(SMALL_URDF)
+        target = tmp_path / "stats.csv"
+        assert (
+            cli.main(["sweep", str(f), "--samples", "5", "--out", str(target), "--no-progress"])
+            == 0
+        )
+        assert len(target.read_text().splitlines()) == 6
+
+    def test_interrupted_sweep_leaves_nothing(self, tmp_path, monkeypatch):
+        from screwjet import report
+
+        calls = []
+
+        def failing(*args):
+            calls.append(1)
+            if len(calls) > 1:
+                raise RuntimeError("interrupted")
+            return real(*args)
+
+        real = report._sweep_rows
+        monkeypatch.setattr(report, "_sweep_rows", failing)
+        target = report.resolve("ur5")
+        with pytest.raises(RuntimeError, match="interrupted"):
+            report.sweep(target, 200, 1, path=tmp_path, progress=False)
+        assert list(tmp_path.iterdir()) == []

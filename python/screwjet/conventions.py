@@ -1,0 +1,212 @@
+"""Converters between screwjet's conventions and those of other libraries.
+
+screwjet orders twists and screws **(w, v)**, angular part first; Pinocchio, the Robotics
+Toolbox and many papers use **(v, w)**. The two orderings differ by the permutation
+(3, 4, 5, 0, 1, 2) of the 6-axis, which is its own inverse, so :func:`wv_to_vw` and
+:func:`vw_to_wv` do the same thing and exist to make the intent readable.
+
+The Pinocchio helpers import ``pinocchio`` (PyPI: ``pin``) only when called.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._core import Chain
+
+#: The permutation between (w, v) and (v, w), either way.
+SWAP = np.array([3, 4, 5, 0, 1, 2])
+
+
+def _swap(x, axis: int, name: str) -> np.ndarray:
+    arr = np.asarray(x, dtype=float)
+    if arr.ndim == 0:
+        raise ValueError(f"{name}: expected an array with an axis of length 6, got a scalar")
+    if isinstance(axis, bool) or not isinstance(axis, (int, np.integer)):
+        raise ValueError(  # noqa: TRY004 (the package raises ValueError for all bad input)
+            f"{name}: axis must be an int, got {type(axis).__name__}"
+        )
+    ax = int(axis) + arr.ndim if axis < 0 else int(axis)
+    if not 0 <= ax < arr.ndim:
+        raise ValueError(f"{name}: axis {axis} is out of range for shape {arr.shape}")
+    if arr.shape[ax] != 6:
+        raise ValueError(
+            f"{name}: expected axis {axis} of length 6 (a twist or screw), got shape {arr.shape}"
+        )
+    return np.take(arr, SWAP, axis=ax)
+
+
+def wv_to_vw(x, axis: int = 0) -> np.ndarray:
+    """screwjet's (w, v) ordering to (v, w) (Pinocchio, Robotics Toolbox).
+
+    Parameters
+    ----------
+    x : array
+        A twist (6,), a set of screws (6, n), a derivative tensor (6, n, ..., n), or a batch
+        of any of these (then pass ``axis``, e.g. 1 for (B, 6, n)).
+    axis : int
+        The axis of length 6 (default 0).
+
+    Returns
+    -------
+    array
+        A new array with that axis permuted by (3, 4, 5, 0, 1, 2).
+    """
+    return _swap(x, axis, "wv_to_vw")
+
+
+def vw_to_wv(x, axis: int = 0) -> np.ndarray:
+    """(v, w) ordering (Pinocchio, Robotics Toolbox) to screwjet's (w, v); see :func:`wv_to_vw`."""
+    return _swap(x, axis, "vw_to_wv")
+
+
+def to_pinocchio_hessian_layout(D) -> np.ndarray:
+    """A first-order derivative tensor in Pinocchio's kinematic Hessian layout.
+
+    Parameters
+    ----------
+    D : (6, n, n) array (or (B, 6, n, n))
+        ``jacobian_derivative(chain, q, 1, frame)``: D[:, i, j] = dX_i / dq_j, rows (w, v).
+
+    Returns
+    -------
+    (6, n, n) array (or (B, 6, n, n))
+        H[:, i, j] = dJ_i / dq_j with rows (v, w): what :func:`from_pinocchio_hessian` reads
+        from ``pin.getJointKinematicHessian`` (after ``pin.computeJointKinematicHessians``),
+        with frame 'spatial' <-> WORLD, 'body' <-> LOCAL, 'hybrid' <-> LOCAL_WORLD_ALIGNED.
+    """
+    arr = np.asarray(D, dtype=float)
+    if arr.ndim not in (3, 4) or arr.shape[-3] != 6 or arr.shape[-1] != arr.shape[-2]:
+        raise ValueError(
+            f"to_pinocchio_hessian_layout: expected a (6, n, n) tensor, got shape {arr.shape}"
+        )
+    return _swap(arr, arr.ndim - 3, "to_pinocchio_hessian_layout")
+
+
+def from_pinocchio_hessian(H, raw: bool = True) -> np.ndarray:
+    """Pinocchio's kinematic Hessian to screwjet's layout (6, n, n), rows (w, v).
+
+    Parameters
+    ----------
+    H : array
+        What ``pin.getJointKinematicHessian(model, data, joint_id, reference_frame)`` returns.
+        Pinocchio's Python binding hands the (6, nv, nv) tensor back with its column-major
+        storage read as row-major; with ``raw=True`` (default) it is read as
+        ``np.asarray(H).ravel().reshape((6, nv, nv), order="F")``. Pass ``raw=False`` for a
+        tensor already in the logical layout H[:, i, j] = dJ_i / dq_j, rows (v, w).
+
+    Returns
+    -------
+    (6, nv, nv) array
+        D[:, i, j] = dX_i / dq_j with rows (w, v), comparable with
+        ``jacobian_derivative(chain, q, 1, frame)`` (WORLD: 'spatial', LOCAL: 'body',
+        LOCAL_WORLD_ALIGNED: 'hybrid'; columns in Pinocchio's velocity order).
+    """
+    arr = np.asarray(H, dtype=float)
+    if arr.ndim != 3 or arr.shape[0] != 6 or arr.shape[1] != arr.shape[2]:
+        raise ValueError(f"from_pinocchio_hessian: expected a (6, nv, nv) tensor, got {arr.shape}")
+    if raw:
+        arr = arr.ravel().reshape(arr.shape, order="F")
+    return _swap(arr, 0, "from_pinocchio_hessian")
+
+
+def _import_pinocchio():
+    try:
+        import pinocchio
+    except ImportError as err:
+        raise ImportError(
+            "this converter needs Pinocchio: pip install pin (the PyPI package of pinocchio)"
+        ) from err
+    return pinocchio
+
+
+def _frame_id(model, frame) -> int:
+    if isinstance(frame, str):
+        if not model.existFrame(frame):
+            raise ValueError(f"unknown Pinocchio frame '{frame}'")
+        return int(model.getFrameId(frame))
+    fid = int(frame)
+    if not 0 <= fid < len(model.frames):
+        raise ValueError(f"frame id {fid} out of range 0..{len(model.frames) - 1}")
+    return fid
+
+
+def pinocchio_joint_path(model, frame) -> list[int]:
+    """Ids of the Pinocchio joints from the universe to the frame's parent joint, in order.
+
+    Chain joint r of :func:`from_pinocchio` is Pinocchio joint ``path[r]``, whose velocity
+    index is ``model.joints[path[r]].idx_v``.
+    """
+    _import_pinocchio()
+    fid = _frame_id(model, frame)
+    path = []
+    j = int(model.frames[fid].parentJoint)
+    while j > 0:
+        path.append(j)
+        j = int(model.parents[j])
+    return path[::-1]
+
+
+def from_pinocchio(model, frame) -> Chain:
+    """The serial chain of a Pinocchio model from the universe to a frame.
+
+    Parameters
+    ----------
+    model : pinocchio.Model
+    frame : str or int
+        A frame name or id; the chain's tip is the frame's placement in its parent joint.
+
+    Returns
+    -------
+    Chain
+        Body r is Pinocchio joint ``pinocchio_joint_path(model, frame)[r]``'s frame, with
+        offset ``model.jointPlacements[j]`` and body screw the joint's motion subspace
+        (any axis: RX/RY/RZ, PX/PY/PZ, unaligned, unbounded (continuous) revolute and
+        helical joints), reordered to (w, v). Joint values are angles and lengths, also for
+        unbounded joints, whose Pinocchio configuration is (cos q, sin q).
+
+    Raises
+    ------
+    ImportError
+        If pinocchio is not installed.
+    ValueError
+        For an unknown frame, a frame on the universe, or a joint on the path with more
+        than one degree of freedom (free-flyer, spherical, planar, ...) or a mimic joint.
+    """
+    pin = _import_pinocchio()
+    path = pinocchio_joint_path(model, frame)
+    fid = _frame_id(model, frame)
+    if not path:
+        raise ValueError(
+            f"frame '{model.frames[fid].name}' is attached to the universe: no joint to move it"
+        )
+    screws = np.zeros((6, len(path)))
+    offsets = np.zeros((len(path), 4, 4))
+    for r, j in enumerate(path):
+        joint = model.joints[j]
+        name = model.names[j]
+        short = joint.shortname()
+        if joint.nv != 1 or "Mimic" in short or joint.nq not in (1, 2):
+            raise ValueError(
+                f"Pinocchio joint '{name}' ({short}, nq={joint.nq}, nv={joint.nv}): only "
+                "one-DOF revolute, prismatic and helical joints are supported"
+            )
+        data = joint.createData()
+        qj = pin.neutral(model)[joint.idx_q : joint.idx_q + joint.nq]
+        joint.calc(data, qj)
+        S = np.asarray(data.S, dtype=float).reshape(6)
+        screws[:, r] = S[SWAP]
+        offsets[r] = model.jointPlacements[j].homogeneous
+    tip = model.frames[fid].placement.homogeneous
+    return Chain.from_body(screws, offsets, tip=tip)
+
+
+__all__ = [
+    "SWAP",
+    "from_pinocchio",
+    "from_pinocchio_hessian",
+    "pinocchio_joint_path",
+    "to_pinocchio_hessian_layout",
+    "vw_to_wv",
+    "wv_to_vw",
+]

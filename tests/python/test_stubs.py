@@ -1,0 +1,86 @@
+"""The committed type stub python/screwjet/_core.pyi lists the extension's whole public API."""
+
+from __future__ import annotations
+
+import ast
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from screwjet import _core
+
+PACKAGE = Path(__file__).resolve().parents[2] / "python" / "screwjet"
+STUB = PACKAGE / "_core.pyi"
+
+
+def stub_tree() -> ast.Module:
+    return ast.parse(STUB.read_text(encoding="utf-8"))
+
+
+def top_level_names(tree: ast.Module) -> set[str]:
+    names = set()
+    for node in tree.body:
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)):
+            names.add(node.name)
+        elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+            names.add(node.target.id)
+    return names
+
+
+def public(obj) -> set[str]:
+    return {n for n in dir(obj) if not n.startswith("_")}
+
+
+def test_py_typed_marker():
+    assert (PACKAGE / "py.typed").is_file()
+
+
+def test_stub_lists_every_public_name():
+    names = top_level_names(stub_tree())
+    missing = public(_core) - names
+    assert not missing, f"_core.pyi lacks {sorted(missing)}: regenerate it (README: type stubs)"
+    assert "__version__" in names
+
+
+def test_stub_lists_every_class_member():
+    classes = {n.name: n for n in stub_tree().body if isinstance(n, ast.ClassDef)}
+    for name in public(_core):
+        obj = getattr(_core, name)
+        if not isinstance(obj, type):
+            continue
+        members = {
+            m.name if isinstance(m, (ast.FunctionDef, ast.ClassDef)) else m.target.id
+            for m in classes[name].body
+            if isinstance(m, (ast.FunctionDef, ast.ClassDef))
+            or (isinstance(m, ast.AnnAssign) and isinstance(m.target, ast.Name))
+        }
+        own = public(obj)
+        if name == "Frame":
+            own -= {"name", "value"}  # inherited from enum.Enum
+        missing = own - members
+        assert not missing, f"_core.pyi: class {name} lacks {sorted(missing)}"
+
+
+def normalise(text: str) -> str:
+    """The committed stub drops the values of module constants (they change with versions)."""
+    return re.sub(r"^(\w+): (\w+) = .*$", r"\1: \2", text, flags=re.MULTILINE)
+
+
+@pytest.mark.skipif(shutil.which("pybind11-stubgen") is None, reason="pybind11-stubgen missing")
+def test_stub_matches_a_regeneration(tmp_path):
+    r = subprocess.run(
+        [sys.executable, "-m", "pybind11_stubgen", "screwjet._core", "-o", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert r.returncode == 0, r.stderr
+    fresh = normalise((tmp_path / "screwjet" / "_core.pyi").read_text(encoding="utf-8"))
+    assert fresh == STUB.read_text(encoding="utf-8"), (
+        "python/screwjet/_core.pyi is out of date: pybind11-stubgen screwjet._core -o /tmp/stubs"
+        " and copy it (with constant values removed)"
+    )
