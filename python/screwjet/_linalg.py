@@ -42,9 +42,7 @@ def as_screws(screws, name: str = "screws") -> np.ndarray:
 def as_tol(tol, name: str = "tol") -> float:
     """A finite tolerance in (0, 1), else ValueError."""
     if isinstance(tol, bool) or not isinstance(tol, numbers.Real):
-        raise ValueError(  # noqa: TRY004 (the package raises ValueError for all bad input)
-            f"{name}: expected a real number in (0, 1), got {type(tol).__name__}"
-        )
+        raise ValueError(f"{name}: expected a real number in (0, 1), got {type(tol).__name__}")
     tol = float(tol)
     if not (0.0 < tol < 1.0):
         raise ValueError(f"{name}: expected a real number in (0, 1), got {tol!r}")
@@ -54,9 +52,7 @@ def as_tol(tol, name: str = "tol") -> float:
 def as_order(order, lo: int, hi: int, name: str = "order") -> int:
     """An int in [lo, hi], else ValueError."""
     if isinstance(order, bool) or not isinstance(order, numbers.Integral):
-        raise ValueError(  # noqa: TRY004
-            f"{name}: expected an int in {lo}..{hi}, got {type(order).__name__}"
-        )
+        raise ValueError(f"{name}: expected an int in {lo}..{hi}, got {type(order).__name__}")
     order = int(order)
     if not lo <= order <= hi:
         raise ValueError(f"{name}: expected an int in {lo}..{hi}, got {order}")
@@ -65,9 +61,7 @@ def as_order(order, lo: int, hi: int, name: str = "order") -> int:
 
 def as_chain(chain, name: str = "chain") -> Chain:
     if not isinstance(chain, Chain):
-        raise ValueError(  # noqa: TRY004
-            f"{name}: expected a screwjet.Chain, got {type(chain).__name__}"
-        )
+        raise ValueError(f"{name}: expected a screwjet.Chain, got {type(chain).__name__}")
     return chain
 
 

@@ -23,9 +23,7 @@ def _swap(x, axis: int, name: str) -> np.ndarray:
     if arr.ndim == 0:
         raise ValueError(f"{name}: expected an array with an axis of length 6, got a scalar")
     if isinstance(axis, bool) or not isinstance(axis, (int, np.integer)):
-        raise ValueError(  # noqa: TRY004 (the package raises ValueError for all bad input)
-            f"{name}: axis must be an int, got {type(axis).__name__}"
-        )
+        raise ValueError(f"{name}: axis must be an int, got {type(axis).__name__}")
     ax = int(axis) + arr.ndim if axis < 0 else int(axis)
     if not 0 <= ax < arr.ndim:
         raise ValueError(f"{name}: axis {axis} is out of range for shape {arr.shape}")

@@ -493,7 +493,7 @@ def local_mobility(
     contains, with a note; a subspace is accepted when its sample directions pass.
     """
     if not isinstance(loop, Loop):
-        raise ValueError(  # noqa: TRY004
+        raise ValueError(
             f"loop: expected a screwjet Loop (Loop.from_spatial), got {type(loop).__name__}"
         )
     q = as_configuration(q, loop.n)

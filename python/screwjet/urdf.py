@@ -343,7 +343,7 @@ def _check_locked(model: UrdfModel, locked) -> dict[str, float]:
     if locked is None:
         return {}
     if not isinstance(locked, dict):
-        raise ValueError(  # noqa: TRY004 (the package raises ValueError for all bad input)
+        raise ValueError(
             f"locked: expected a dict joint name -> value, got {type(locked).__name__}"
         )
     out = {}
@@ -383,9 +383,7 @@ def _walk(path_or_xml, base: str, tip: str, locked) -> _Walk:
     model = parse_urdf(path_or_xml)
     for what, link in (("base", base), ("tip", tip)):
         if not isinstance(link, str):
-            raise ValueError(  # noqa: TRY004
-                f"{what}: expected a link name, got {type(link).__name__}"
-            )
+            raise ValueError(f"{what}: expected a link name, got {type(link).__name__}")
         if link not in model.links:
             raise ValueError(f"unknown {what} link '{link}'")
     values = _check_locked(model, locked)

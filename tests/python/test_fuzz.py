@@ -739,7 +739,7 @@ NO_CHAIN_CHECK: set[str] = set()
 
 @pytest.mark.parametrize("bad", [None, "x", np.zeros(7)])
 def test_closed_forms_reject_a_non_chain(bad):
-    with pytest.raises(ValueError, match="chain: expected a screwjet.Chain"):
+    with pytest.raises(ValueError, match=r"chain: expected a screwjet\.Chain"):
         sj.twist_derivatives_closed_form(bad, np.zeros((3, 7)))
 
 
