@@ -9,6 +9,11 @@
 
 namespace screwjet::python {
 
+std::atomic<std::size_t>& pooledBytes() {
+  static std::atomic<std::size_t> bytes{0};
+  return bytes;
+}
+
 std::size_t& memoryLimit() {
   static std::size_t limit = kDefaultMemoryLimit;
   return limit;
@@ -88,6 +93,27 @@ Configurations asConfigurations(const py::handle& q, int n, const char* name) {
   return c;
 }
 
+Motion asMotion(const py::handle& obj, int n, int min_rows, int max_rows, const char* what) {
+  Motion m{asArray(obj, "qs")};
+  const auto& a = m.array;
+  const bool single = a.ndim() == 2 && a.shape(1) == n;
+  const bool batch = a.ndim() == 3 && a.shape(2) == n;
+  if (!single && !batch) {
+    throw py::value_error(std::string("qs: expected shape (") + what + ", " + std::to_string(n) +
+                          ") or (B, " + what + ", " + std::to_string(n) + "), rows q, q', q'', ...; got " +
+                          shapeOf(a));
+  }
+  m.batch = batch ? a.shape(0) : -1;
+  m.rows = int(a.shape(a.ndim() - 2));
+  if (m.rows < min_rows || m.rows > max_rows) {
+    throw py::value_error("qs: expected " + std::string(what) + " rows with " + std::to_string(min_rows) +
+                          " <= rows <= " + std::to_string(max_rows) + " (order up to screwjet.MAX_ORDER = " +
+                          std::to_string(kMaxOrder) + "), got " + std::to_string(m.rows));
+  }
+  requireFinite(a, "qs");
+  return m;
+}
+
 int parseBody(const py::handle& body, int n) {
   if (body.is_none()) return -1;
   // Any integer (Python int, numpy integer: anything with __index__), but not a bool.
@@ -133,12 +159,13 @@ int checkThreads(int num_threads) {
   return num_threads;
 }
 
-void checkWorkspace(int active, int order, Frame frame, long double output_bytes) {
-  const long double bytes = (long double)Data::estimateBytes(active, order, frame) + output_bytes;
+void checkWorkspace(int active, int order, Frame frame, long double output_bytes, int workspaces) {
+  const long double bytes =
+      (long double)Data::estimateBytes(active, order, frame) * std::max(1, workspaces) + output_bytes;
   if (bytes > (long double)memoryLimit()) {
     std::ostringstream os;
     os << "the order-" << order << " " << frameName(frame) << " derivatives of " << active
-       << " joints need " << bytes << " bytes (workspace and result), over the memory limit of "
+       << " joints need " << bytes << " bytes (workspaces and result), over the memory limit of "
        << memoryLimit() << " bytes; lower the order or raise screwjet.set_memory_limit";
     throw py::value_error(os.str());
   }
@@ -167,7 +194,8 @@ template <>
 std::unique_ptr<DynamicsData> makeWorkspace<DynamicsData>(const Chain& chain, const WorkspaceKey& key) {
   const bool derivatives = Frame(std::get<0>(key)) == Frame::Body;
   const int order = std::get<1>(key);
-  return std::make_unique<DynamicsData>(chain, derivatives ? 0 : order, derivatives ? order : 0);
+  return std::make_unique<DynamicsData>(chain, derivatives ? 0 : order, derivatives ? order : 0,
+                                        memoryLimit());
 }
 
 std::size_t workspaceBytes(const Data& w) {

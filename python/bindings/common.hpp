@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <exception>
 #include <map>
@@ -26,6 +27,9 @@ using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 /// Process-wide cap on allocations that grow like n^order (workspaces and dense tensors).
 std::size_t& memoryLimit();
+
+/// Bytes held by idle pooled workspaces of all chains together (kept within memoryLimit()).
+std::atomic<std::size_t>& pooledBytes();
 
 /// Parses "spatial" | "body" | "hybrid", the Pinocchio names "world" | "local" |
 /// "local_world_aligned" (any case), or a screwjet.Frame member.
@@ -50,6 +54,19 @@ struct Configurations {
 };
 Configurations asConfigurations(const py::handle& q, int n, const char* name = "q");
 
+/// Joint-motion derivatives: qs of shape (R, n) or (B, R, n), rows q, q', q'', ...
+struct Motion {
+  Array array;
+  py::ssize_t batch = -1;
+  int rows = 0;
+  py::ssize_t count() const { return batch < 0 ? 1 : batch; }
+  Eigen::Map<const RowMatrixX<double>> sample(py::ssize_t b, int n) const {
+    return {array.data() + b * rows * n, rows, n};
+  }
+};
+/// Checks qs (min_rows..max_rows rows of n finite values; `what` names the row count).
+Motion asMotion(const py::handle& obj, int n, int min_rows, int max_rows, const char* what);
+
 /// body argument: None -> -1 (the tip), else 0 <= body < n.
 int parseBody(const py::handle& body, int n);
 
@@ -59,9 +76,15 @@ int checkThreads(int num_threads);
 /// int or float byte count; anything else is a ValueError.
 std::size_t parseMaxBytes(const py::object& max_bytes);
 
-/// Raises ValueError before anything is allocated when the workspace of (active joints,
-/// order, frame) plus `output_bytes` would exceed the memory limit.
-void checkWorkspace(int active, int order, Frame frame, long double output_bytes);
+/// Raises ValueError before anything is allocated when `workspaces` workspaces of (active
+/// joints, order, frame) plus `output_bytes` would exceed the memory limit.
+void checkWorkspace(int active, int order, Frame frame, long double output_bytes,
+                    int workspaces = 1);
+
+/// Worker threads a batch of `count` configurations uses with num_threads requested.
+inline int batchThreads(py::ssize_t count, int num_threads) {
+  return int(std::min<py::ssize_t>(std::max(1, num_threads), std::max<py::ssize_t>(count, 1)));
+}
 
 /// Key of a pooled workspace: (frame, order, body).
 using WorkspaceKey = std::tuple<int, int, int>;
@@ -115,7 +138,7 @@ class PyChain {
       if (!free.empty()) {
         std::unique_ptr<W> w = std::move(free.back());
         free.pop_back();
-        pools_->bytes -= workspaceBytes(*w);
+        pooledBytes() -= workspaceBytes(*w);
         return Lease<W>(*this, key, std::move(w));
       }
     }
@@ -129,9 +152,10 @@ class PyChain {
     const std::size_t bytes = workspaceBytes(*w);
     std::lock_guard<std::mutex> lock(pools_->mutex);
     auto& free = pools_->get<W>()[key];
-    if (free.size() < kKeepPerKey && pools_->bytes + bytes <= memoryLimit()) {
-      pools_->bytes += bytes;
+    if (free.size() < kKeepPerKey && pooledBytes().fetch_add(bytes) + bytes <= memoryLimit()) {
       free.push_back(std::move(w));
+    } else if (free.size() < kKeepPerKey) {
+      pooledBytes() -= bytes;  // over the process-wide budget: drop it
     }
   }
 
@@ -140,10 +164,20 @@ class PyChain {
   struct Pools {
     std::mutex mutex;
     std::tuple<FreeList<Data>, FreeList<TimeData>, FreeList<FkData>, FreeList<DynamicsData>> free;
-    std::size_t bytes = 0;  // kept within memoryLimit()
     template <typename W>
     FreeList<W>& get() {
       return std::get<FreeList<W>>(free);
+    }
+    ~Pools() {  // give the idle workspaces' bytes back to the process-wide budget
+      std::apply(
+          [](auto&... lists) {
+            auto drop = [](auto& list) {
+              for (auto& entry : list)
+                for (auto& w : entry.second) pooledBytes() -= workspaceBytes(*w);
+            };
+            (drop(lists), ...);
+          },
+          free);
     }
   };
   Chain chain_;
@@ -155,8 +189,7 @@ class PyChain {
 template <typename W = Data, typename Work>
 void runBatch(const PyChain& chain, Frame frame, int order, int body, py::ssize_t count,
               int num_threads, Work&& work) {
-  const int threads =
-      int(std::min<py::ssize_t>(std::max(1, num_threads), std::max<py::ssize_t>(count, 1)));
+  const int threads = batchThreads(count, num_threads);
   if (threads == 1) {  // the common single call: no thread, no lease vector
     const PyChain::Lease<W> lease = chain.acquire<W>(frame, order, body);
     py::gil_scoped_release release;
@@ -190,6 +223,11 @@ inline py::array_t<double> newArray(std::vector<py::ssize_t> shape,
                                     std::vector<py::ssize_t> strides = {}) {
   if (strides.empty()) return py::array_t<double>(shape);
   return py::array_t<double>(shape, strides);
+}
+
+/// Clears the array's writeable flag through the numpy C struct (no Python attribute calls).
+inline void makeReadOnly(py::array& a) {
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
 }
 
 /// Writes a 4x4 pose into a C-ordered 16-double buffer.

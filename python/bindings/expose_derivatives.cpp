@@ -86,7 +86,7 @@ struct ScrewDerivatives {
       DerivativeIndex idx = derivativeIndex(frame, active, order);
       py::array_t<std::int64_t> out({py::ssize_t(idx.rows()), py::ssize_t(idx.cols())});
       std::copy(idx.data(), idx.data() + idx.size(), out.mutable_data());
-      out.attr("flags").attr("writeable") = false;
+      makeReadOnly(out);
       index_cache = out;
     }
     return index_cache;
@@ -120,7 +120,8 @@ values : (6, m) array, or (B, 6, m) for a batch
     with X_i the joint screw in `frame` (rows (w, v)). Read-only.
 index : (m, order + 1) int64 array
     Rows (i, b_1, ..., b_v), 0-based, b sorted ascending; canonical order: i ascending,
-    then colex order of b. spatial: b_v < i; body: b_1 > i; hybrid: every multiset.
+    then b in lexicographic order (spatial) or colex order, comparing the largest index
+    first (body, hybrid). spatial: b_v < i; body: b_1 > i; hybrid: every multiset.
 order, frame, dof, body
 dense() : the (6, n, n, ..., n) tensor.)doc")
       .def_property_readonly("values", [](const ScrewDerivatives& d) { return d.values; })
@@ -157,7 +158,8 @@ pattern. Its size is checked first: above max_bytes (default screwjet.get_memory
         const std::int64_t mcols = internal::entryCount(active, order, frame);
         // Size check first: mcols saturates at INT64_MAX, so 6 * mcols may not be formed before.
         checkWorkspace(active, order, frame,
-                       (long double)mcols * 6 * 8 * (long double)std::max<py::ssize_t>(q.count(), 1));
+                       (long double)mcols * 6 * 8 * (long double)std::max<py::ssize_t>(q.count(), 1),
+                       batchThreads(q.count(), checkThreads(num_threads)));
         const py::ssize_t m6 = 6 * py::ssize_t(mcols);
         // C order: the component-major blocks are copied whole.
         std::vector<py::ssize_t> shape{6, py::ssize_t(mcols)};
@@ -168,7 +170,7 @@ pattern. Its size is checked first: above max_bytes (default screwjet.get_memory
           std::copy(d.derivatives[std::size_t(order)].data(),
                     d.derivatives[std::size_t(order)].data() + m6, o + m6 * b);
         });
-        values.attr("flags").attr("writeable") = false;
+        makeReadOnly(values);
         return ScrewDerivatives{values, order, n, active, body, frame, q.batch};
       },
       py::arg("chain"), py::arg("q"), py::arg("order"), py::arg("frame") = "spatial",
@@ -214,8 +216,11 @@ ValueError
         const Frame frame = parseFrame(frame_obj);
         const int body = parseBody(body_obj, n);
         const int active = body < 0 ? n : body + 1;
-        py::array_t<double> out(
-            denseShape(q.batch, n, order, internal::entryCount(active, order, frame), max_bytes));
+        // The dense size first (its error points to the compact form), then the workspaces.
+        const std::vector<py::ssize_t> shape =
+            denseShape(q.batch, n, order, internal::entryCount(active, order, frame), max_bytes);
+        checkWorkspace(active, order, frame, 0, batchThreads(q.count(), checkThreads(num_threads)));
+        py::array_t<double> out(shape);
         const std::size_t per = denseScalarCount(n, order);
         double* o = out.mutable_data();
         derivativesOfBatch(c, q, frame, order, body, num_threads, [&](const Data& d, py::ssize_t b) {

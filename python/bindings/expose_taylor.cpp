@@ -134,7 +134,7 @@ dense() : the (4, 4, n, ..., n) tensor.)doc")
                 for (std::int64_t e = 0; e < mcols; ++e) ob[(r * 4 + col) * mcols + e] = blocks(col * 3 + r, e);
           }
         });
-        values.attr("flags").attr("writeable") = false;
+        makeReadOnly(values);
         return FkDerivatives{values, order, n, active, q.batch};
       },
       py::arg("chain"), py::arg("q"), py::arg("order"), py::arg("body") = py::none(),

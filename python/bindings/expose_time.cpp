@@ -8,38 +8,6 @@ namespace screwjet::python {
 
 namespace {
 
-/// Joint-motion derivatives: qs of shape (R, n) or (B, R, n), rows q, q', q'', ...
-struct Motion {
-  Array array;
-  py::ssize_t batch = -1;
-  int rows = 0;
-  py::ssize_t count() const { return batch < 0 ? 1 : batch; }
-  Eigen::Map<const RowMatrixX<double>> sample(py::ssize_t b, int n) const {
-    return {array.data() + b * rows * n, rows, n};
-  }
-};
-
-Motion asMotion(const py::handle& obj, int n, int min_rows, int max_rows, const char* what) {
-  Motion m{asArray(obj, "qs")};
-  const auto& a = m.array;
-  const bool single = a.ndim() == 2 && a.shape(1) == n;
-  const bool batch = a.ndim() == 3 && a.shape(2) == n;
-  if (!single && !batch) {
-    throw py::value_error(std::string("qs: expected shape (") + what + ", " + std::to_string(n) +
-                          ") or (B, " + what + ", " + std::to_string(n) + "), rows q, q', q'', ...; got " +
-                          shapeOf(a));
-  }
-  m.batch = batch ? a.shape(0) : -1;
-  m.rows = int(a.shape(a.ndim() - 2));
-  if (m.rows < min_rows || m.rows > max_rows) {
-    throw py::value_error("qs: expected " + std::string(what) + " rows with " + std::to_string(min_rows) +
-                          " <= rows <= " + std::to_string(max_rows) + " (order up to screwjet.MAX_ORDER = " +
-                          std::to_string(kMaxOrder) + "), got " + std::to_string(m.rows));
-  }
-  requireFinite(a, "qs");
-  return m;
-}
-
 std::vector<py::ssize_t> withBatch(const Motion& m, std::vector<py::ssize_t> tail) {
   if (m.batch >= 0) tail.insert(tail.begin(), m.batch);
   return tail;

@@ -163,7 +163,8 @@ class ScrewDerivatives:
         with X_i the joint screw in `frame` (rows (w, v)). Read-only.
     index : (m, order + 1) int64 array
         Rows (i, b_1, ..., b_v), 0-based, b sorted ascending; canonical order: i ascending,
-        then colex order of b. spatial: b_v < i; body: b_1 > i; hybrid: every multiset.
+        then b in lexicographic order (spatial) or colex order, comparing the largest index
+        first (body, hybrid). spatial: b_v < i; body: b_1 > i; hybrid: every multiset.
     order, frame, dof, body
     dense() : the (6, n, n, ..., n) tensor.
     """

@@ -128,8 +128,9 @@ def all_brackets(S: np.ndarray) -> np.ndarray:
 def second_order_forms(S: np.ndarray, U: np.ndarray) -> np.ndarray:
     """(c, n, n) symmetric matrices A_l with x^T A_l x = u_l^T F_2(x) (MATH.md §6, §7.2).
 
-    F_2(x) = sum_{j<i} [S_j, S_i] x_j x_i is the second time derivative of the spatial twist
-    along q(t) = q + t x (q'' = 0); U (6, c) holds the directions u_l as columns.
+    F_2(x) = sum_{j<i} [S_j, S_i] x_j x_i is the first time derivative V' of the spatial twist
+    along q(t) = q + t x (q'' = 0), i.e. the second derivative of the displacement; U (6, c)
+    holds the directions u_l as columns.
     """
     n = S.shape[1]
     B = all_brackets(S)  # (6, n, n)

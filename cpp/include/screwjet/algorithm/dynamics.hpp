@@ -105,9 +105,12 @@ struct DynamicsDataTpl {
 
   /// \param[in] max_order_         highest time derivative of tau, 0..kMaxOrder
   /// \param[in] derivative_order_  highest order of d^v M / dq^v, 0..kMaxOrder (0: none)
+  /// \param[in] memory_limit       refuse (std::invalid_argument) a per-body derivative
+  ///                               workspace larger than this
   /// \note allocates; the only place the dynamics does.
   explicit DynamicsDataTpl(const ChainTpl<Scalar>& chain, int max_order_ = 0,
-                           int derivative_order_ = 0)
+                           int derivative_order_ = 0,
+                           std::size_t memory_limit = kDefaultMemoryLimit)
       : num_joints(chain.dof()),
         max_order(max_order_),
         derivative_order(derivative_order_),
@@ -146,7 +149,7 @@ struct DynamicsDataTpl {
       bodies.reserve(std::size_t(n));
       offsets.resize(std::size_t(n));
       for (int r = 0; r < n; ++r) {
-        bodies.emplace_back(chain, v, Frame::Body, r);
+        bodies.emplace_back(chain, v, Frame::Body, r, memory_limit);
         offsets[std::size_t(r)].resize(std::size_t(v) + 1);
         for (int u = 0; u <= v; ++u) {
           offsets[std::size_t(r)][std::size_t(u)] = internal::columnOffsets(Frame::Body, r + 1, u);
