@@ -93,18 +93,18 @@ struct DataTpl {
                      "; got ", body);
     }
     active_joints = body < 0 ? num_joints : body + 1;
+    const std::size_t bytes = estimateBytes(active_joints, max_order, frame);
+    if (bytes > memory_limit) {
+      internal::fail("the order-", max_order, " ", frameName(frame), " workspace for ",
+                     active_joints, " joints needs ", bytes, " bytes, over the memory limit of ",
+                     memory_limit, " bytes; lower the order or raise the limit");
+    }
     // Runs address columns with 32-bit offsets (multiset.hpp).
     const std::int64_t largest = internal::entryCount(active_joints, max_order, frame);
     if (largest > std::int64_t(std::numeric_limits<std::int32_t>::max())) {
       internal::fail("the order-", max_order, " ", frameName(frame), " workspace for ",
                      active_joints, " joints has ", largest,
                      " entries per block, more than the 2^31 - 1 a block can address");
-    }
-    const std::size_t bytes = estimateBytes(active_joints, max_order, frame);
-    if (bytes > memory_limit) {
-      internal::fail("the order-", max_order, " ", frameName(frame), " workspace for ",
-                     active_joints, " joints needs ", bytes, " bytes, over the memory limit of ",
-                     memory_limit, " bytes; lower the order or raise the limit");
     }
     const int n = num_joints;
     poses.resize(std::size_t(n));
