@@ -136,7 +136,8 @@ struct DynamicsDataTpl {
     }
     for (MatrixX* m : {&mass, &coriolis, &dtau_dq, &dtau_dv}) m->setZero(n, n);
     for (VectorX<Scalar>* v : {&tau, &gravity_torques, &qdd, &bias, &zeros}) v->setZero(n);
-    llt = Eigen::LLT<MatrixX>(n);
+    llt.compute(MatrixX::Identity(n, n));  // sizes its storage and sets info() (a moved-from
+                                           // LLT(n) would copy an uninitialised status)
     tau_rates.setZero(max_order + 1, n);
     inertia_rates.assign(std::size_t(K) + 1, Matrix6<Scalar>::Zero());
     ad_rates.assign(std::size_t(K) + 1, Matrix6<Scalar>::Zero());
