@@ -52,6 +52,18 @@ std::string shapeOf(const py::array& a) {
 }
 
 Array asArray(const py::handle& obj, const char* name) {
+  // Fast path: an aligned, C-contiguous, native float64 array is used as it is.
+  const auto& api = py::detail::npy_api::get();
+  if (api.PyArray_Check_(obj.ptr())) {
+    const auto* a = py::detail::array_proxy(obj.ptr());
+    const auto* descr = py::detail::array_descriptor_proxy(a->descr);
+    constexpr int kFlags = py::detail::npy_api::NPY_ARRAY_C_CONTIGUOUS_ |
+                           py::detail::npy_api::NPY_ARRAY_ALIGNED_;
+    if (descr->type_num == py::detail::npy_api::NPY_DOUBLE_ && descr->byteorder != '>' &&
+        (a->flags & kFlags) == kFlags) {
+      return py::reinterpret_borrow<Array>(obj);
+    }
+  }
   if (py::isinstance<py::array>(obj)) {
     const char kind = py::reinterpret_borrow<py::array>(obj).dtype().kind();
     if (kind != 'f' && kind != 'i' && kind != 'u' && kind != 'b') {
@@ -196,6 +208,22 @@ std::unique_ptr<DynamicsData> makeWorkspace<DynamicsData>(const Chain& chain, co
   const int order = std::get<1>(key);
   return std::make_unique<DynamicsData>(chain, derivatives ? 0 : order, derivatives ? order : 0,
                                         memoryLimit());
+}
+
+std::shared_ptr<const DenseLayout> DenseLayoutCache::get(Frame frame, int order, int body) {
+  constexpr long double kMaxLayoutBytes = 16.0L * 1024 * 1024;
+  constexpr std::size_t kMaxLayouts = 16;  // per chain: frames x orders x bodies in use
+  const int n = dof_, active = body < 0 ? n : body + 1;
+  const long double bytes = DenseLayout::estimateBytes(frame, active, n, order);
+  if (bytes > kMaxLayoutBytes || bytes > (long double)memoryLimit() / 8) return nullptr;
+  const WorkspaceKey key{int(frame), order, body};
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto found = layouts_.find(key);
+  if (found != layouts_.end()) return found->second;
+  if (layouts_.size() >= kMaxLayouts) return nullptr;
+  auto layout = std::make_shared<const DenseLayout>(frame, active, n, order);
+  layouts_.emplace(key, layout);
+  return layout;
 }
 
 std::size_t workspaceBytes(const Data& w) {

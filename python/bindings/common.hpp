@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -99,25 +100,56 @@ std::size_t workspaceBytes(const TimeData& w);
 std::size_t workspaceBytes(const FkData& w);
 std::size_t workspaceBytes(const DynamicsData& w);
 
+/// Dense layouts of one chain's blocks by (frame, order, body), built on first use and shared
+/// read-only by later calls and threads.
+class DenseLayoutCache {
+ public:
+  explicit DenseLayoutCache(int dof) : dof_(dof) {}
+
+  /// The layout of the order-`order` block for (frame, body); nullptr when its table would be
+  /// large (above 16 MB or an eighth of the memory limit: the export is then bound by memory
+  /// traffic anyway, and writeDense enumerates the entries instead).
+  std::shared_ptr<const DenseLayout> get(Frame frame, int order, int body);
+
+  /// Writes the dense tensor of a compact block, through `layout` if there is one.
+  template <typename Derived>
+  void write(const DenseLayout* layout, const Eigen::MatrixBase<Derived>& block, Frame frame,
+             int order, int body, double* out) const {
+    if (layout != nullptr) {
+      layout->write(block, out);
+    } else {
+      writeDense(block, frame, body < 0 ? dof_ : body + 1, dof_, order, out);
+    }
+  }
+
+ private:
+  int dof_;
+  std::mutex mutex_;
+  std::map<WorkspaceKey, std::shared_ptr<const DenseLayout>> layouts_;
+};
+
 /// The immutable chain plus pools of workspaces (Data, TimeData, FkData): a call takes one
 /// (or builds it), uses it with the GIL released, and gives it back, so concurrent calls on
 /// one chain never share a workspace.
 class PyChain {
  public:
-  explicit PyChain(Chain chain) : chain_(std::move(chain)), pools_(std::make_unique<Pools>()) {}
+  explicit PyChain(Chain chain)
+      : chain_(std::move(chain)),
+        pools_(std::make_unique<Pools>()),
+        dense_layouts_(std::make_shared<DenseLayoutCache>(chain_.dof())) {}
   const Chain& chain() const { return chain_; }
 
   template <typename W>
   class Lease {
    public:
-    Lease(const PyChain& owner, WorkspaceKey key, std::unique_ptr<W> w)
-        : owner_(&owner), key_(key), w_(std::move(w)) {}
+    Lease(const PyChain& owner, WorkspaceKey key, std::unique_ptr<W> w, std::size_t bytes)
+        : owner_(&owner), key_(key), w_(std::move(w)), bytes_(bytes) {}
     Lease(Lease&&) noexcept = default;
     Lease& operator=(Lease&&) noexcept = default;
     Lease(const Lease&) = delete;
     Lease& operator=(const Lease&) = delete;
     ~Lease() {
-      if (w_) owner_->release(key_, std::move(w_));
+      if (w_) owner_->release(key_, std::move(w_), bytes_);
     }
     W& operator*() const { return *w_; }
     W* operator->() const { return w_.get(); }
@@ -126,7 +158,11 @@ class PyChain {
     const PyChain* owner_;
     WorkspaceKey key_;
     std::unique_ptr<W> w_;
+    std::size_t bytes_;  // workspaceBytes(*w_), computed once when it was built
   };
+
+  /// The chain's cache of dense layouts (shared, so results that export later can keep it).
+  const std::shared_ptr<DenseLayoutCache>& denseLayouts() const { return dense_layouts_; }
 
   /// A workspace of type W for (frame, order, body), from the pool or newly built.
   template <typename W = Data>
@@ -136,31 +172,37 @@ class PyChain {
       std::lock_guard<std::mutex> lock(pools_->mutex);
       auto& free = pools_->get<W>()[key];
       if (!free.empty()) {
-        std::unique_ptr<W> w = std::move(free.back());
+        Idle<W> idle = std::move(free.back());
         free.pop_back();
-        pooledBytes() -= workspaceBytes(*w);
-        return Lease<W>(*this, key, std::move(w));
+        pooledBytes() -= idle.bytes;
+        return Lease<W>(*this, key, std::move(idle.w), idle.bytes);
       }
     }
-    return Lease<W>(*this, key, makeWorkspace<W>(chain_, key));
+    std::unique_ptr<W> w = makeWorkspace<W>(chain_, key);
+    const std::size_t bytes = workspaceBytes(*w);
+    return Lease<W>(*this, key, std::move(w), bytes);
   }
 
  private:
   template <typename W>
-  void release(const WorkspaceKey& key, std::unique_ptr<W> w) const {
+  void release(const WorkspaceKey& key, std::unique_ptr<W> w, std::size_t bytes) const {
     constexpr std::size_t kKeepPerKey = 8;  // enough for the threads of a batch call
-    const std::size_t bytes = workspaceBytes(*w);
     std::lock_guard<std::mutex> lock(pools_->mutex);
     auto& free = pools_->get<W>()[key];
     if (free.size() < kKeepPerKey && pooledBytes().fetch_add(bytes) + bytes <= memoryLimit()) {
-      free.push_back(std::move(w));
+      free.push_back(Idle<W>{std::move(w), bytes});
     } else if (free.size() < kKeepPerKey) {
       pooledBytes() -= bytes;  // over the process-wide budget: drop it
     }
   }
 
   template <typename W>
-  using FreeList = std::map<WorkspaceKey, std::vector<std::unique_ptr<W>>>;
+  struct Idle {
+    std::unique_ptr<W> w;
+    std::size_t bytes;
+  };
+  template <typename W>
+  using FreeList = std::map<WorkspaceKey, std::vector<Idle<W>>>;
   struct Pools {
     std::mutex mutex;
     std::tuple<FreeList<Data>, FreeList<TimeData>, FreeList<FkData>, FreeList<DynamicsData>> free;
@@ -173,7 +215,7 @@ class PyChain {
           [](auto&... lists) {
             auto drop = [](auto& list) {
               for (auto& entry : list)
-                for (auto& w : entry.second) pooledBytes() -= workspaceBytes(*w);
+                for (auto& idle : entry.second) pooledBytes() -= idle.bytes;
             };
             (drop(lists), ...);
           },
@@ -182,17 +224,27 @@ class PyChain {
   };
   Chain chain_;
   std::unique_ptr<Pools> pools_;  // behind a pointer so that PyChain stays movable
+  std::shared_ptr<DenseLayoutCache> dense_layouts_;
 };
 
-/// Runs work(data, begin, end) over [0, count) on num_threads threads with the GIL released,
-/// each thread with its own workspace; rethrows the first worker exception afterwards.
+/// Below this many derivative entries (times configurations) a single-threaded call keeps the
+/// GIL: the work takes a few microseconds, less than other threads would gain.
+constexpr long double kHoldGilBelow = 2048;
+
+/// Runs work(data, begin, end) over [0, count) on num_threads threads with the GIL released
+/// (kept for small single-threaded work), each thread with its own workspace; rethrows the
+/// first worker exception afterwards.
 template <typename W = Data, typename Work>
 void runBatch(const PyChain& chain, Frame frame, int order, int body, py::ssize_t count,
               int num_threads, Work&& work) {
   const int threads = batchThreads(count, num_threads);
   if (threads == 1) {  // the common single call: no thread, no lease vector
     const PyChain::Lease<W> lease = chain.acquire<W>(frame, order, body);
-    py::gil_scoped_release release;
+    // Releasing and retaking the GIL costs about 0.1 us: keep it for work of a few us.
+    const int active = body < 0 ? chain.chain().dof() : body + 1;
+    const long double work_units = (long double)internal::entryCount(active, order, frame) * count;
+    std::optional<py::gil_scoped_release> release;
+    if (work_units > kHoldGilBelow) release.emplace();
     work(*lease, py::ssize_t(0), count);
     return;
   }
@@ -216,6 +268,21 @@ void runBatch(const PyChain& chain, Frame frame, int order, int body, py::ssize_
   for (auto& th : pool) th.join();
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
+}
+
+/// A new uninitialised C-ordered float64 array, straight through numpy's C API (pybind11's
+/// array_t constructor builds stride vectors and a dtype object on every call).
+inline py::array_t<double> emptyArray(const py::ssize_t* shape, int ndim) {
+  const auto& api = py::detail::npy_api::get();
+  PyObject* descr = api.PyArray_DescrFromType_(py::detail::npy_api::NPY_DOUBLE_);
+  if (descr == nullptr) throw py::error_already_set();
+  PyObject* a = api.PyArray_NewFromDescr_(api.PyArray_Type_, descr, ndim, shape, nullptr, nullptr,
+                                          0, nullptr);  // steals descr
+  if (a == nullptr) throw py::error_already_set();
+  return py::reinterpret_steal<py::array_t<double>>(a);
+}
+inline py::array_t<double> emptyArray(const std::vector<py::ssize_t>& shape) {
+  return emptyArray(shape.data(), int(shape.size()));
 }
 
 /// A new float64 array of the given shape; strides default to C order.

@@ -33,7 +33,7 @@ std::vector<JointType> parseKinds(const py::handle& kinds, int n) {
 }
 
 py::array_t<double> screwsOut(const Matrix6X<double>& X) {
-  py::array_t<double> out({py::ssize_t(6), py::ssize_t(X.cols())});
+  py::array_t<double> out = emptyArray({py::ssize_t(6), py::ssize_t(X.cols())});
   Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(out.mutable_data(), 6,
                                                                        X.cols()) = X;
   return out;
@@ -41,13 +41,13 @@ py::array_t<double> screwsOut(const Matrix6X<double>& X) {
 
 template <typename Get>
 py::array_t<double> posesOut(int n, Get&& get) {
-  py::array_t<double> out({py::ssize_t(n), py::ssize_t(4), py::ssize_t(4)});
+  py::array_t<double> out = emptyArray({py::ssize_t(n), py::ssize_t(4), py::ssize_t(4)});
   for (int r = 0; r < n; ++r) storePose(get(r), out.mutable_data() + 16 * r);
   return out;
 }
 
 py::array_t<double> poseOut(const SE3& T) {
-  py::array_t<double> out({py::ssize_t(4), py::ssize_t(4)});
+  py::array_t<double> out = emptyArray({py::ssize_t(4), py::ssize_t(4)});
   storePose(T, out.mutable_data());
   return out;
 }

@@ -44,6 +44,7 @@ std::vector<py::ssize_t> denseShape(py::ssize_t batch, int n, int order, std::in
     throw py::value_error(os.str());
   }
   std::vector<py::ssize_t> shape;
+  shape.reserve(std::size_t(order) + 3);
   if (batch >= 0) shape.push_back(batch);
   shape.push_back(6);
   for (int k = 0; k <= order; ++k) shape.push_back(n);
@@ -77,6 +78,7 @@ struct ScrewDerivatives {
   int body;
   Frame frame;
   py::ssize_t batch;
+  std::shared_ptr<DenseLayoutCache> layouts;
   py::object index_cache = py::none();
 
   std::int64_t entries() const { return internal::entryCount(active, order, frame); }
@@ -93,16 +95,17 @@ struct ScrewDerivatives {
   }
 
   py::array_t<double> dense(const py::object& max_bytes) const {
-    py::array_t<double> out(denseShape(batch, dof, order, entries(), max_bytes));
+    py::array_t<double> out = emptyArray(denseShape(batch, dof, order, entries(), max_bytes));
     const std::int64_t m = entries();
     const std::size_t per = denseScalarCount(dof, order);
     const double* src = values.data();
     double* dst = out.mutable_data();
     const py::ssize_t count = batch >= 0 ? batch : 1;
+    const auto layout = layouts->get(frame, order, body);
     py::gil_scoped_release release;
     for (py::ssize_t b = 0; b < count; ++b) {
-      writeDense(Eigen::Map<const Block6<double>>(src + 6 * m * b, 6, m), frame, active, dof,
-                 order, dst + per * std::size_t(b));
+      layouts->write(layout.get(), Eigen::Map<const Block6<double>>(src + 6 * m * b, 6, m), frame,
+                     order, body, dst + per * std::size_t(b));
     }
     return out;
   }
@@ -164,14 +167,14 @@ pattern. Its size is checked first: above max_bytes (default screwjet.get_memory
         // C order: the component-major blocks are copied whole.
         std::vector<py::ssize_t> shape{6, py::ssize_t(mcols)};
         if (q.batch >= 0) shape.insert(shape.begin(), q.batch);
-        py::array_t<double> values(shape);
+        py::array_t<double> values = emptyArray(shape);
         double* o = values.mutable_data();
         derivativesOfBatch(c, q, frame, order, body, num_threads, [&](const Data& d, py::ssize_t b) {
           std::copy(d.derivatives[std::size_t(order)].data(),
                     d.derivatives[std::size_t(order)].data() + m6, o + m6 * b);
         });
         makeReadOnly(values);
-        return ScrewDerivatives{values, order, n, active, body, frame, q.batch};
+        return ScrewDerivatives{values, order, n, active, body, frame, q.batch, c.denseLayouts()};
       },
       py::arg("chain"), py::arg("q"), py::arg("order"), py::arg("frame") = "spatial",
       py::arg("body") = py::none(), py::arg("num_threads") = 1,
@@ -220,12 +223,13 @@ ValueError
         const std::vector<py::ssize_t> shape =
             denseShape(q.batch, n, order, internal::entryCount(active, order, frame), max_bytes);
         checkWorkspace(active, order, frame, 0, batchThreads(q.count(), checkThreads(num_threads)));
-        py::array_t<double> out(shape);
+        py::array_t<double> out = emptyArray(shape);
         const std::size_t per = denseScalarCount(n, order);
         double* o = out.mutable_data();
+        const auto layout = c.denseLayouts()->get(frame, order, body);
         derivativesOfBatch(c, q, frame, order, body, num_threads, [&](const Data& d, py::ssize_t b) {
-          writeDense(d.derivatives[std::size_t(order)], frame, active, n, order,
-                     o + per * std::size_t(b));
+          c.denseLayouts()->write(layout.get(), d.derivatives[std::size_t(order)], frame, order,
+                                  body, o + per * std::size_t(b));
         });
         return out;
       },

@@ -172,7 +172,7 @@ Immutable; may be shared by threads. Workspaces are pooled per model.)doc")
       [](const PyDynamicModel& dm, const py::object& q_obj, int num_threads) {
         const int n = dm.model.dof();
         const Configurations q = asConfigurations(q_obj, n);
-        py::array_t<double> out(withBatch(q.batch, {n, n}));
+        py::array_t<double> out = emptyArray(withBatch(q.batch, {n, n}));
         double* o = out.mutable_data();
         runBatch<DynamicsData>(dm.chain, kTimeKey, 0, -1, q.count(), checkThreads(num_threads),
                                [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
@@ -205,7 +205,7 @@ M_ij = S_i^T Ic_j S_j (i <= j), in O(n^2) (Pinocchio's crba).)doc");
         const Configurations q = asConfigurations(q_obj, n);
         const Configurations qd = alike(qd_obj, q, n, "qd", "q");
         const CoriolisForm form = parseForm(form_obj);
-        py::array_t<double> out(withBatch(q.batch, {n, n}));
+        py::array_t<double> out = emptyArray(withBatch(q.batch, {n, n}));
         double* o = out.mutable_data();
         runBatch<DynamicsData>(dm.chain, kTimeKey, 0, -1, q.count(), checkThreads(num_threads),
                                [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
@@ -242,7 +242,7 @@ over the bodies in the spatial frame (see dynamics.hpp).)doc");
       [](const PyDynamicModel& dm, const py::object& q_obj, int num_threads) {
         const int n = dm.model.dof();
         const Configurations q = asConfigurations(q_obj, n);
-        py::array_t<double> out(withBatch(q.batch, {n}));
+        py::array_t<double> out = emptyArray(withBatch(q.batch, {n}));
         double* o = out.mutable_data();
         runBatch<DynamicsData>(dm.chain, kTimeKey, 0, -1, q.count(), checkThreads(num_threads),
                                [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
@@ -274,7 +274,7 @@ computeGeneralizedGravity).)doc");
         const Configurations q = asConfigurations(q_obj, n);
         const Configurations qd = alike(qd_obj, q, n, "qd", "q");
         const Configurations qdd = alike(qdd_obj, q, n, "qdd", "q");
-        py::array_t<double> out(withBatch(q.batch, {n}));
+        py::array_t<double> out = emptyArray(withBatch(q.batch, {n}));
         double* o = out.mutable_data();
         runBatch<DynamicsData>(dm.chain, kTimeKey, 0, -1, q.count(), checkThreads(num_threads),
                                [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
@@ -309,7 +309,7 @@ Pinocchio's rnea).)doc");
         const Configurations q = asConfigurations(q_obj, n);
         const Configurations qd = alike(qd_obj, q, n, "qd", "q");
         const Configurations tau = alike(tau_obj, q, n, "tau", "q");
-        py::array_t<double> out(withBatch(q.batch, {n}));
+        py::array_t<double> out = emptyArray(withBatch(q.batch, {n}));
         double* o = out.mutable_data();
         runBatch<DynamicsData>(dm.chain, kTimeKey, 0, -1, q.count(), checkThreads(num_threads),
                                [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
@@ -347,7 +347,7 @@ Cholesky solve (Pinocchio's aba gives the same numbers).)doc");
         long double dense = (long double)n * n * 8 * batch;
         for (int v = 0; v < order; ++v) dense *= n;
         if (!compact) checkOutput(dense, "mass_matrix_derivatives (dense)");
-        py::array_t<double> values(withBatch(q.batch, {n, n, py::ssize_t(mcols)}));
+        py::array_t<double> values = emptyArray(withBatch(q.batch, {n, n, py::ssize_t(mcols)}));
         double* o = values.mutable_data();
         runBatch<DynamicsData>(dm.chain, kDerivativeKey, order, -1, q.count(), checkThreads(num_threads),
                                [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
@@ -367,7 +367,7 @@ Cholesky solve (Pinocchio's aba gives the same numbers).)doc");
         }
         std::vector<py::ssize_t> shape{n, n};
         for (int v = 0; v < order; ++v) shape.push_back(n);
-        py::array_t<double> full(withBatch(q.batch, shape));
+        py::array_t<double> full = emptyArray(withBatch(q.batch, shape));
         double* f = full.mutable_data();
         py::ssize_t per = 1;
         for (int v = 0; v < order; ++v) per *= n;
@@ -426,7 +426,8 @@ i < g_1 <= ... <= g_u <= r; MATH.md §4). d_a M_ij = 0 unless min(a) > min(i, j)
         const Configurations q = asConfigurations(q_obj, n);
         const Configurations qd = alike(qd_obj, q, n, "qd", "q");
         const Configurations qdd = alike(qdd_obj, q, n, "qdd", "q");
-        py::array_t<double> dq(withBatch(q.batch, {n, n})), dv(withBatch(q.batch, {n, n}));
+        py::array_t<double> dq = emptyArray(withBatch(q.batch, {n, n}));
+        py::array_t<double> dv = emptyArray(withBatch(q.batch, {n, n}));
         double* oq = dq.mutable_data();
         double* ov = dv.mutable_data();
         runBatch<DynamicsData>(dm.chain, kTimeKey, 0, -1, q.count(), checkThreads(num_threads),
@@ -462,7 +463,7 @@ d tau / dq' = 2 coriolis_matrix(..., form='christoffel').)doc");
         const int n = dm.model.dof();
         const Motion qs = asMotion(qs_obj, n, 3, kMaxOrder + 3, "k + 3");
         const int k = qs.rows - 3;
-        py::array_t<double> out(withBatch(qs.batch, {k + 1, n}));
+        py::array_t<double> out = emptyArray(withBatch(qs.batch, {k + 1, n}));
         double* o = out.mutable_data();
         runBatch<DynamicsData>(dm.chain, kTimeKey, k, -1, qs.count(), checkThreads(num_threads),
                                [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
@@ -504,7 +505,8 @@ h = M^s V, F = h' + M^s (0, -g), tau_i^(l) = sum_j C(l, j) S_i^(j) . Fc_i^(l-j).
         if (!(K.minCoeff() > 0)) throw py::value_error("stiffness: expected positive spring constants");
         if (!(B.minCoeff() >= 0)) throw py::value_error("motor_inertia: expected non-negative inertias");
         const int k = qs.rows - 5;
-        py::array_t<double> theta(withBatch(qs.batch, {k + 3, n})), tau_m(withBatch(qs.batch, {k + 1, n}));
+        py::array_t<double> theta = emptyArray(withBatch(qs.batch, {k + 3, n}));
+        py::array_t<double> tau_m = emptyArray(withBatch(qs.batch, {k + 1, n}));
         double* ot = theta.mutable_data();
         double* om = tau_m.mutable_data();
         runBatch<DynamicsData>(dm.chain, kTimeKey, k + 2, -1, qs.count(), checkThreads(num_threads),

@@ -19,7 +19,7 @@ void exposeKinematics(py::module_& m) {
       "fk",
       [](const PyChain& c, const py::object& q_obj, int num_threads) {
         const Configurations q = asConfigurations(q_obj, c.chain().dof());
-        py::array_t<double> out(batchShape(q, {4, 4}));
+        py::array_t<double> out = emptyArray(batchShape(q, {4, 4}));
         double* o = out.mutable_data();
         runBatch(c, Frame::Spatial, 0, -1, q.count(), checkThreads(num_threads),
                  [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
@@ -50,7 +50,7 @@ Returns
       [](const PyChain& c, const py::object& q_obj, int num_threads) {
         const int n = c.chain().dof();
         const Configurations q = asConfigurations(q_obj, n);
-        py::array_t<double> out(batchShape(q, {n, 4, 4}));
+        py::array_t<double> out = emptyArray(batchShape(q, {n, 4, 4}));
         double* o = out.mutable_data();
         runBatch(c, Frame::Spatial, 0, -1, q.count(), checkThreads(num_threads),
                  [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
@@ -77,7 +77,7 @@ Returns
         const Configurations q = asConfigurations(q_obj, n);
         const Frame frame = parseFrame(frame_obj);
         const int body = parseBody(body_obj, n);
-        py::array_t<double> out(batchShape(q, {6, n}));
+        py::array_t<double> out = emptyArray(batchShape(q, {6, n}));
         double* o = out.mutable_data();
         runBatch(c, frame, 0, body, q.count(), checkThreads(num_threads),
                  [&](Data& d, py::ssize_t b0, py::ssize_t b1) {

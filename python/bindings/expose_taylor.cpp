@@ -48,7 +48,7 @@ struct FkDerivatives {
       shape.push_back(dof);
       per *= std::size_t(dof);
     }
-    py::array_t<double> out(shape);
+    py::array_t<double> out = emptyArray(shape);
     double* o = out.mutable_data();
     std::fill(o, o + out.size(), 0.0);
     const std::int64_t m = entries();
@@ -120,7 +120,7 @@ dense() : the (4, 4, n, ..., n) tensor.)doc")
         }
         std::vector<py::ssize_t> shape{4, 4, py::ssize_t(mcols)};
         if (q.batch >= 0) shape.insert(shape.begin(), q.batch);
-        py::array_t<double> values(shape);
+        py::array_t<double> values = emptyArray(shape);
         double* o = values.mutable_data();
         runBatch<FkData>(c, Frame::Spatial, order, body, q.count(), checkThreads(num_threads),
                          [&](FkData& fd, py::ssize_t b0, py::ssize_t b1) {
@@ -158,7 +158,7 @@ one 3 x 4 cross-product block per distinct multiset. Returns FkDerivatives.)doc"
         std::vector<py::ssize_t> shape{4, 4};
         if (terms) shape.insert(shape.begin(), order + 1);
         if (dq.batch >= 0) shape.insert(shape.begin(), dq.batch);
-        py::array_t<double> out(shape);
+        py::array_t<double> out = emptyArray(shape);
         double* o = out.mutable_data();
         const Eigen::Map<const Eigen::VectorXd> q0(q.row(0), n);
         runBatch(c, Frame::Spatial, 0, body, dq.count(), 1, [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
@@ -213,7 +213,7 @@ Returns
         const Frame frame = parseFrame(frame_obj);
         const int body = parseBody(body_obj, n);
         checkWorkspace(body < 0 ? n : body + 1, order, frame, 0);
-        py::array_t<double> out({6, n});
+        py::array_t<double> out = emptyArray({6, n});
         double* o = out.mutable_data();
         runBatch(c, frame, order, body, 1, 1, [&](Data& d, py::ssize_t, py::ssize_t) {
           Matrix6X<double> result(6, n);
@@ -269,7 +269,7 @@ X_i(q + d) ~ sum_{v <= k} sum_b d_b1 ... d_bv / (mult(b)!) d^v X_i / dq_b (MATH.
           inverseKinematicsDerivatives(c.chain(), t, Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(q.row(0), n)),
                                        twists, null_space, ik_mode, rcond, qs);
         });
-        py::array_t<double> out({K, n});
+        py::array_t<double> out = emptyArray({K, n});
         Eigen::Map<RowMatrixX<double>>(out.mutable_data(), K, n) = qs.bottomRows(K);
         return out;
       },

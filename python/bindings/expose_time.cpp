@@ -28,7 +28,7 @@ void exposeTime(py::module_& m) {
           throw py::value_error("twist_derivatives: pass either body= or all_bodies=True, not both");
         }
         const int k = qs.rows - 2;
-        py::array_t<double> out(all_bodies ? withBatch(qs, {n, k + 1, 6}) : withBatch(qs, {k + 1, 6}));
+        py::array_t<double> out = emptyArray(all_bodies ? withBatch(qs, {n, k + 1, 6}) : withBatch(qs, {k + 1, 6}));
         double* o = out.mutable_data();
         const py::ssize_t per = py::ssize_t(all_bodies ? n : 1) * (k + 1) * 6;
         runBatch<TimeData>(c, frame, k, body, qs.count(), checkThreads(num_threads),
@@ -98,7 +98,7 @@ V^h(m) = V^s(m) + sum_j C(m, j) N(p^(j)) V^s(m-j).)doc");
         const int body = parseBody(body_obj, n);
         const Vector3<double> point = point_obj.is_none() ? Vector3<double>::Zero() : vector3(point_obj, "point");
         const int k = qs.rows - 2;
-        py::array_t<double> out(withBatch(qs, {k + 2, 3}));
+        py::array_t<double> out = emptyArray(withBatch(qs, {k + 2, 3}));
         double* o = out.mutable_data();
         runBatch<TimeData>(c, Frame::Hybrid, k, body, qs.count(), checkThreads(num_threads),
                            [&](TimeData& t, py::ssize_t b0, py::ssize_t b1) {
@@ -141,7 +141,7 @@ differ from the linear parts of the spatial and body twist derivatives.)doc");
         const Frame frame = parseFrame(frame_obj);
         const int body = parseBody(body_obj, n);
         const int k = qs.rows - 1;
-        py::array_t<double> out(withBatch(qs, {k + 1, 6, n}));
+        py::array_t<double> out = emptyArray(withBatch(qs, {k + 1, 6, n}));
         double* o = out.mutable_data();
         runBatch<TimeData>(c, frame, k, body, qs.count(), checkThreads(num_threads),
                            [&](TimeData& t, py::ssize_t b0, py::ssize_t b1) {

@@ -193,6 +193,12 @@ TYPED_TEST(ScrewDerivativesTyped, DenseTensorMatchesReference) {
     screwjet::writeDense(data.derivatives[std::size_t(v)], frame, data.active_joints, n, v,
                          buffer.data());
     EXPECT_EQ(buffer, dense);
+    // The precomputed DenseLayout scatter writes the same tensor (again over garbage).
+    const screwjet::DenseLayout layout(frame, data.active_joints, n, v);
+    EXPECT_EQ(layout.dense, frame == Frame::Hybrid && body < 0);
+    std::fill(buffer.begin(), buffer.end(), -777.0);
+    layout.write(data.derivatives[std::size_t(v)], buffer.data());
+    EXPECT_EQ(buffer, dense) << "DenseLayout, body " << body;
   }
 }
 
