@@ -15,6 +15,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <tuple>
 #include <vector>
@@ -253,18 +254,23 @@ void runBatch(const PyChain& chain, Frame frame, int order, int body, py::ssize_
   for (int t = 0; t < threads; ++t) leases.push_back(chain.acquire<W>(frame, order, body));
   py::gil_scoped_release release;
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-  std::vector<std::thread> pool;
-  pool.reserve(std::size_t(threads));
-  for (int t = 0; t < threads; ++t) {
-    const py::ssize_t begin = count * t / threads, end = count * (t + 1) / threads;
-    pool.emplace_back([&, t, begin, end] {
-      try {
-        work(*leases[std::size_t(t)], begin, end);
-      } catch (...) {
-        errors[std::size_t(t)] = std::current_exception();
-      }
-    });
+  auto share = [&](int t) {
+    try {
+      work(*leases[std::size_t(t)], count * t / threads, count * (t + 1) / threads);
+    } catch (...) {
+      errors[std::size_t(t)] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;  // threads - 1 workers; the calling thread takes share 0
+  pool.reserve(std::size_t(threads) - 1);
+  for (int t = 1; t < threads; ++t) {
+    try {
+      pool.emplace_back(share, t);
+    } catch (const std::system_error&) {  // no thread to be had: do that share here
+      share(t);
+    }
   }
+  share(0);
   for (auto& th : pool) th.join();
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);

@@ -20,7 +20,15 @@ void jointPosesKernel(const ChainTpl<S>& chain,
   const int n = chain.dof();
   for (int r = 0; r < n; ++r) {
     SE3Tpl<S>& K = data.joint_poses[std::size_t(r)];
-    K = r == 0 ? chain.jointOffset(0) : data.joint_poses[std::size_t(r) - 1] * chain.jointOffset(r);
+    const SE3Tpl<S>& B = chain.jointOffset(r);
+    if (r == 0) {
+      K = B;
+    } else {  // K = K_{r-1} B in place, without a temporary pose
+      const SE3Tpl<S>& P = data.joint_poses[std::size_t(r) - 1];
+      K.R.noalias() = P.R * B.R;
+      K.p.noalias() = P.R * B.p;
+      K.p += P.p;
+    }
     const S t = q(r);
     const auto z = K.R.col(2);
     if (chain.isPrismatic(r)) {

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <type_traits>
 
 #include "screwjet/algorithm/kinematics.hpp"
 #include "screwjet/core/dispatch.hpp"
@@ -18,9 +19,10 @@ namespace internal {
 
 // out[:, t] = [a, B[:, t]] (FixedFirst) or [B[:, t], a], t = 0..length-1, for a fixed screw a
 // and a component-major stream B (row stride bs) into a component-major out (row stride os).
-// Six input and six output streams with a broadcast: the loop vectorises.
+// Six input and six output streams with a broadcast: the loop vectorises. Always inlined, so
+// that each clone of recursionStepDouble compiles it for its own instruction set.
 template <bool FixedFirst, typename S>
-inline void bracketStream(const S (&a)[6],
+SCREWJET_ALWAYS_INLINE inline void bracketStream(const S (&a)[6],
                           const S* __restrict B,
                           std::ptrdiff_t bs,
                           S* __restrict out,
@@ -41,6 +43,12 @@ inline void bracketStream(const S (&a)[6],
   const S sign = FixedFirst ? S(1) : S(-1);  // [y, a] = -[a, y]
   const S a0 = sign * a[0], a1 = sign * a[1], a2 = sign * a[2];
   const S a3 = sign * a[3], a4 = sign * a[4], a5 = sign * a[5];
+  // The streams never overlap (restrict), which inlining forgets: say it to the vectoriser.
+#if defined(__clang__)
+#pragma clang loop vectorize(assume_safety)
+#elif defined(__GNUC__)
+#pragma GCC ivdep
+#endif
   for (std::ptrdiff_t t = 0; t < length; ++t) {
     o0[t] = a1 * y2[t] - a2 * y1[t];
     o1[t] = a2 * y0[t] - a0 * y2[t];
@@ -48,6 +56,36 @@ inline void bracketStream(const S (&a)[6],
     o3[t] = a1 * y5[t] - a2 * y4[t] + a4 * y2[t] - a5 * y1[t];
     o4[t] = a2 * y3[t] - a0 * y5[t] + a5 * y0[t] - a3 * y2[t];
     o5[t] = a0 * y4[t] - a1 * y3[t] + a3 * y1[t] - a4 * y0[t];
+  }
+}
+
+// The runs of one order in double precision, compiled once per instruction set
+// (SCREWJET_TARGET_CLONES, config.hpp): the bracket streams inline into each clone.
+SCREWJET_TARGET_CLONES inline void recursionStepDouble(bool spatial,
+                                                       const OrderLayout& L,
+                                                       const double* screws,
+                                                       std::ptrdiff_t ns,
+                                                       const double* previous,
+                                                       std::ptrdiff_t np,
+                                                       double* block,
+                                                       std::ptrdiff_t nb) {
+  for (const Run& r : L.runs) {
+    double a[6];
+    if (L.order == 1) {
+      for (int k = 0; k < 6; ++k) a[k] = screws[k * ns + r.parent];
+      if (spatial) {
+        bracketStream<false>(a, screws + r.joint, ns, block + r.child, nb, r.length);
+      } else {
+        bracketStream<true>(a, screws + r.joint, ns, block + r.child, nb, r.length);
+      }
+    } else {
+      for (int k = 0; k < 6; ++k) a[k] = screws[k * ns + r.joint];
+      if (spatial) {
+        bracketStream<true>(a, previous + r.parent, np, block + r.child, nb, r.length);
+      } else {
+        bracketStream<false>(a, previous + r.parent, np, block + r.child, nb, r.length);
+      }
+    }
   }
 }
 
@@ -60,6 +98,10 @@ void recursionStep(const OrderLayout& L,
                    const Block6<S>& previous,
                    Block6<S>& block) {
   const std::ptrdiff_t ns = screws.cols(), np = previous.cols(), nb = block.cols();
+  if constexpr (std::is_same_v<S, double>) {
+    recursionStepDouble(Spatial, L, screws.data(), ns, previous.data(), np, block.data(), nb);
+    return;
+  }
   for (const Run& r : L.runs) {
     S a[6];
     if (L.order == 1) {  // the fixed entry is joint screw r.parent, the stream the screws
