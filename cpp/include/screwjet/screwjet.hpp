@@ -29,4 +29,5 @@
 #include "screwjet/algorithm/fk_derivatives.hpp"
 #include "screwjet/algorithm/inverse_kinematics.hpp"
 #include "screwjet/algorithm/motion_spaces.hpp"
+#include "screwjet/algorithm/singularity_escape.hpp"
 #include "screwjet/algorithm/dynamics.hpp"
