@@ -2,6 +2,10 @@
 // PYBIND11_MODULE(_core): version, then one expose*() per area.
 #include "common.hpp"
 
+namespace screwjet::python {
+void exposeMechanisms(py::module_& m);  // expose_mechanisms.cpp
+}  // namespace screwjet::python
+
 #define SCREWJET_STRINGIFY(x) #x
 #define SCREWJET_MACRO_STRING(x) SCREWJET_STRINGIFY(x)
 
@@ -24,4 +28,5 @@ Conventions: screws (w, v), angular first; frames 'spatial' | 'body' | 'hybrid'.
   exposeTime(m);
   exposeTaylor(m);
   exposeDynamics(m);
+  exposeMechanisms(m);
 }

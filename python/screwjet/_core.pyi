@@ -309,6 +309,32 @@ class DynamicModel:
     @property
     def inertias(self) -> list[Inertia]:
         ...
+def _lie_closure(screws: typing.Any, tol: typing.SupportsFloat | typing.SupportsIndex) -> dict:
+    """
+    Private: the C++ lieClosure (MATH.md §7.3); use screwjet.lie_closure.
+    
+    Returns
+    -------
+    dict with dim, basis (6, dim), kind, direction, point, pitch, normal, centre (None where they
+    do not apply) and rotation_rank.
+    """
+def _motion_space(chain: Chain, q: typing.Any, order: typing.SupportsInt | typing.SupportsIndex, tol: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Private: the C++ motionSpace (MATH.md §7.3); use screwjet.motion_space.
+    
+    Returns
+    -------
+    (6, dim) array (new): an orthonormal basis of the span of S_i(q) and their derivatives.
+    """
+def _singularity_escape(chain: Chain, q: typing.Any, task: str, point: typing.Any, tol: typing.SupportsFloat | typing.SupportsIndex) -> dict:
+    """
+    Private: the C++ singularityEscape (MATH.md §7.4); use screwjet.singularity_escape.
+    
+    Returns
+    -------
+    dict with rank, directions (rows, c), forms (c, n, n), sides, kernel (n, n - rank),
+    kernel_sides and notes.
+    """
 def ad_matrix(X: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"]:
     """
     ad(X) = [[skew(w), 0], [skew(v), skew(w)]], 6x6, with [X, Y] = ad(X) Y.

@@ -5,6 +5,10 @@ se(3) (MATH.md §7.3). Its type is one of Hervé's twelve displacement subgroups
 every motion the joints can ever produce when composed in any order.
 :func:`motion_space` is the smaller span of the joint screws of one chain and their partial
 derivatives (MATH.md §4) at a configuration.
+
+Both run in C++ (``screwjet::lieClosure`` and ``screwjet::motionSpace`` in
+``cpp/include/screwjet/algorithm/motion_spaces.hpp``); this module validates the input and
+builds the result records.
 """
 
 from __future__ import annotations
@@ -13,18 +17,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._core import MAX_ORDER, Chain, jacobian, screw_derivatives
-from ._linalg import (
-    all_brackets,
-    as_chain,
-    as_configuration,
-    as_order,
-    as_screws,
-    as_tol,
-    canonical_sign,
-    range_basis,
-    readonly,
-)
+from . import _core
+from ._core import MAX_ORDER, Chain
+from ._linalg import as_chain, as_configuration, as_order, as_screws, as_tol, readonly
 
 #: Default relative tolerance of lie_closure and motion_space.
 DEFAULT_TOL = 1e-9
@@ -110,18 +105,6 @@ class MotionSpace:
     tol: float
 
 
-def _unit(x: np.ndarray) -> np.ndarray:
-    return x / np.linalg.norm(x)
-
-
-def _inconsistent(d: int, r_w: int, tol: float, why: str = "") -> ValueError:
-    return ValueError(
-        f"lie_closure: found a span of dimension {d} with angular rank {r_w}, which is not a "
-        f"Lie subalgebra of se(3){why}; the input is probably too noisy for tol={tol:g} "
-        "(raise tol) or tol is too coarse for it (lower tol)"
-    )
-
-
 def lie_closure(screws, tol: float = DEFAULT_TOL) -> LieClosure:
     """The smallest Lie subalgebra of se(3) containing the given screws (MATH.md §7.3).
 
@@ -171,96 +154,23 @@ def lie_closure(screws, tol: float = DEFAULT_TOL) -> LieClosure:
     """
     S = as_screws(screws)
     tol = as_tol(tol)
-    B = range_basis(S, tol)
-    while True:
-        d = B.shape[1]
-        if d in (0, 6):
-            break
-        iu, ju = np.triu_indices(d, k=1)
-        C = all_brackets(B)[:, iu, ju]  # (6, d(d-1)/2)
-        R = C - B @ (B.T @ C)
-        new = range_basis(R, tol, scale=1.0)
-        if new.shape[1] == 0:
-            break
-        B = range_basis(np.column_stack([B, new]), tol, scale=1.0)
-        if B.shape[1] <= d:
-            break
-    return _classify(B, tol)
+    r = _core._lie_closure(S, tol)
 
+    def vec(key):
+        return None if r[key] is None else readonly(r[key])
 
-def _classify(B: np.ndarray, tol: float) -> LieClosure:
-    d = B.shape[1]
-    params: dict = {"direction": None, "point": None, "pitch": None, "normal": None}
-    params["centre"] = None
-    if d == 0:
-        return LieClosure(0, readonly(B), "identity", rotation_rank=0, tol=tol, **params)
-    W = B[:3]
-    _, sw, Vt = np.linalg.svd(W, full_matrices=True)
-    r_w = int(np.sum(sw > tol))
-    G = B @ Vt[:r_w].T  # combinations with a rotation
-    T = B @ Vt[r_w:].T  # pure translations (w = 0)
-    Tv = range_basis(T[3:], tol) if T.shape[1] else np.zeros((3, 0))
-    if Tv.shape[1] != d - r_w:
-        raise _inconsistent(d, r_w, tol, " (its translations are degenerate)")
-
-    def rotation_generator():
-        g = G[:, 0]
-        w, v = g[:3], g[3:]
-        ww = float(w @ w)
-        h = float(w @ v) / ww
-        scale = max(1.0, float(np.linalg.norm(v)) / np.sqrt(ww))
-        return w, v, ww, (0.0 if abs(h) <= tol * scale else h)
-
-    kind = None
-    if d == 1:
-        if r_w == 0:
-            kind = "prismatic"
-            params["direction"] = canonical_sign(_unit(B[3:, 0]))
-        else:
-            w, v, ww, h = rotation_generator()
-            kind = "revolute" if h == 0.0 else "helical"
-            params.update(direction=canonical_sign(_unit(w)), point=np.cross(w, v) / ww, pitch=h)
-    elif d == 2:
-        if r_w == 0:
-            kind = "planar_translation"
-            params["normal"] = canonical_sign(_unit(np.cross(Tv[:, 0], Tv[:, 1])))
-        elif r_w == 1:
-            w, v, ww, _ = rotation_generator()
-            u = _unit(w)
-            if np.linalg.norm(np.cross(u, Tv[:, 0])) > np.sqrt(tol):
-                raise _inconsistent(d, r_w, tol, " (the translation is not along the axis)")
-            kind = "cylindrical"
-            params.update(direction=canonical_sign(u), point=np.cross(w, v) / ww)
-    elif d == 3:
-        if r_w == 0:
-            kind = "translation"
-        elif r_w == 3:
-            # v_i = c x w_i = -skew(w_i) c for every basis screw: least squares for c
-            A = np.vstack([-_skew(B[:3, i]) for i in range(3)])
-            c, *_ = np.linalg.lstsq(A, B[3:].T.reshape(-1), rcond=None)
-            if np.linalg.norm(A @ c - B[3:].T.reshape(-1)) > np.sqrt(tol):
-                raise _inconsistent(d, r_w, tol, " (the rotations have no common fixed point)")
-            kind = "spherical"
-            params["centre"] = c
-        elif r_w == 1:
-            w, _, _, h = rotation_generator()
-            u = _unit(w)
-            if np.abs(u @ Tv).max() > np.sqrt(tol):
-                raise _inconsistent(d, r_w, tol, " (the translations are not normal to w)")
-            kind = "planar" if h == 0.0 else "pseudo_planar"
-            params.update(normal=canonical_sign(u), pitch=h)
-    elif d == 4 and r_w == 1:
-        kind = "schoenflies"
-        params["direction"] = canonical_sign(_unit(G[:3, 0]))
-    elif d == 6:
-        kind = "se3"
-    if kind is None:
-        raise _inconsistent(d, r_w, tol)
-    return LieClosure(d, readonly(B), kind, rotation_rank=r_w, tol=tol, **params)
-
-
-def _skew(w: np.ndarray) -> np.ndarray:
-    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+    return LieClosure(
+        dim=r["dim"],
+        basis=readonly(r["basis"]),
+        kind=r["kind"],
+        direction=vec("direction"),
+        point=vec("point"),
+        pitch=r["pitch"],
+        normal=vec("normal"),
+        centre=vec("centre"),
+        rotation_rank=r["rotation_rank"],
+        tol=tol,
+    )
 
 
 def motion_space(chain: Chain, q, order: int, tol: float = DEFAULT_TOL) -> MotionSpace:
@@ -300,11 +210,5 @@ def motion_space(chain: Chain, q, order: int, tol: float = DEFAULT_TOL) -> Motio
     q = as_configuration(q, chain.dof)
     order = as_order(order, 0, MAX_ORDER)
     tol = as_tol(tol)
-    cols = [jacobian(chain, q, "spatial")]
-    for v in range(1, order + 1):
-        vals = np.asarray(screw_derivatives(chain, q, v, "spatial").values)
-        if vals.size:
-            cols.append(vals)
-    M = np.column_stack(cols)
-    B = range_basis(M, tol)
+    B = _core._motion_space(chain, q, order, tol)
     return MotionSpace(B.shape[1], readonly(B), order, tol)

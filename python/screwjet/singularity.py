@@ -7,6 +7,10 @@ direction u of that complement is (t^2 / 2) Q_u(x) + O(t^3), with the quadratic 
 Q_u(x) = u^T F_2(x) (pose) or u . D^2 p[x, x] (position): the sign pattern of Q_u tells
 whether the tip can leave the singular configuration towards +u, -u, both, or whether
 third order is needed (MATH.md §7.4).
+
+The analysis runs in C++ (``screwjet::singularityEscape`` in
+``cpp/include/screwjet/algorithm/singularity_escape.hpp``); this module validates the input and
+builds the :class:`SingularityEscape` record.
 """
 
 from __future__ import annotations
@@ -15,15 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._core import Chain, fk_derivatives, jacobian
-from ._linalg import (
-    as_chain,
-    as_configuration,
-    as_tol,
-    readonly,
-    second_order_forms,
-    svd_split,
-)
+from . import _core
+from ._core import Chain
+from ._linalg import as_chain, as_configuration, as_tol, readonly
 
 #: Default relative tolerance of the rank and sign decisions.
 DEFAULT_TOL = 1e-9
@@ -70,21 +68,6 @@ class SingularityEscape:
     kernel_sides: tuple
     tol: float
     notes: tuple = ()
-
-
-def _side(A: np.ndarray, thr: float) -> tuple[str, int]:
-    """('two-sided' | 'one-sided' | 'undetermined', sign to apply to u)."""
-    if A.size == 0:
-        return "undetermined", 1
-    lam = np.linalg.eigvalsh(A)
-    pos, neg = lam[-1] > thr, lam[0] < -thr
-    if pos and neg:
-        return "two-sided", 1
-    if pos:
-        return "one-sided", 1
-    if neg:
-        return "one-sided", -1
-    return "undetermined", 1
 
 
 def singularity_escape(
@@ -148,64 +131,25 @@ def singularity_escape(
     tol = as_tol(tol)
     if not isinstance(task, str) or task not in TASKS:
         raise ValueError(f"task: expected 'pose' or 'position', got {task!r}")
-    n = chain.dof
-    notes: list[str] = []
+    p = None
     if task == "pose":
         if point is not None:
             raise ValueError("point: applies to task='position' only, got a point with 'pose'")
-        J = jacobian(chain, q, "spatial")
-        norms = np.linalg.norm(J, axis=0)
-        scale = float(np.outer(norms, norms).max())
-        rank, _, U, K = svd_split(J, tol)
-        forms = second_order_forms(J, U)
-    else:
-        if point is None:
-            ph = np.array([0.0, 0.0, 0.0, 1.0])
-        else:
-            p = np.asarray(point, dtype=float)
-            if p.shape != (3,):
-                raise ValueError(f"point: expected shape (3,), got {p.shape}")
-            if not np.all(np.isfinite(p)):
-                raise ValueError("point: contains NaN or inf")
-            ph = np.append(p, 1.0)
-        d1 = fk_derivatives(chain, q, 1)
-        d2 = fk_derivatives(chain, q, 2)
-        J = np.zeros((3, n))
-        for c, (b,) in enumerate(np.asarray(d1.index)):
-            J[:, b] = np.asarray(d1.values)[:3, :, c] @ ph
-        H = np.zeros((3, n, n))
-        for c, (a, b) in enumerate(np.asarray(d2.index)):
-            H[:, a, b] = H[:, b, a] = np.asarray(d2.values)[:3, :, c] @ ph
-        scale = max(float(np.abs(H).max()), float(np.linalg.norm(J, axis=0).max()), 1e-300)
-        rank, _, U, K = svd_split(J, tol)
-        forms = np.einsum("kl,kab->lab", U, H)
-    c = U.shape[1]
-    if c:
-        # rotate the complement basis: directions with zero forms last
-        M = forms.reshape(c, -1).T  # (n^2, c)
-        _, _, Vt = np.linalg.svd(M, full_matrices=True)
-        U = U @ Vt.T
-        forms = np.einsum("ml,mab->lab", Vt.T, forms)
-    sides: list[str] = []
-    ksides: list[str] = []
-    thr = tol * scale
-    for i in range(c):
-        side, sg = _side(forms[i], thr)
-        if sg < 0:
-            U[:, i] *= -1
-            forms[i] *= -1
-        sides.append(side)
-        ksides.append(_side(K.T @ forms[i] @ K, thr)[0])
-        if side == "undetermined":
-            notes.append(f"direction {i}: zero second-order form, third order is needed")
+    elif point is not None:
+        p = np.asarray(point, dtype=float)
+        if p.shape != (3,):
+            raise ValueError(f"point: expected shape (3,), got {p.shape}")
+        if not np.all(np.isfinite(p)):
+            raise ValueError("point: contains NaN or inf")
+    r = _core._singularity_escape(chain, q, task, p, tol)
     return SingularityEscape(
         task=task,
-        rank=rank,
-        directions=readonly(U),
-        forms=readonly(forms),
-        sides=tuple(sides),
-        kernel=readonly(K),
-        kernel_sides=tuple(ksides),
+        rank=r["rank"],
+        directions=readonly(r["directions"]),
+        forms=readonly(r["forms"]),
+        sides=r["sides"],
+        kernel=readonly(r["kernel"]),
+        kernel_sides=r["kernel_sides"],
         tol=tol,
-        notes=tuple(notes),
+        notes=r["notes"],
     )

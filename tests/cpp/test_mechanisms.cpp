@@ -34,6 +34,33 @@ bool sameLine(const VecX& x, const VecX& y, double tol = 1e-8) {
   return std::abs(std::abs(x.dot(y)) / (x.norm() * y.norm()) - 1.0) < tol;
 }
 
+Chain planar3RForClosure() {
+  const V3 z(0, 0, 1);
+  return Chain::fromSpatial(columns({rev(z, V3(0, 0, 0)), rev(z, V3(1, 0, 0)), rev(z, V3(2, 0, 0))}),
+                            Matrix4<double>::Identity());
+}
+
+// ---------------------------------------------------------------------------------------------
+// lie closure conventions shared with the Python API
+// ---------------------------------------------------------------------------------------------
+
+TEST(LieClosureConventions, DirectionsHaveTheirLargestComponentPositive) {
+  // A translation along (1, -2, 0): the direction is -(1, -2, 0) / sqrt(5), whose largest
+  // component (+2 / sqrt(5)) is positive.
+  const auto p = screwjet::lieClosure<double>(columns({screwjet::prismaticScrew<double>(V3(1, -2, 0).normalized())}));
+  EXPECT_EQ(p.kind, screwjet::SubgroupKind::Prismatic);
+  EXPECT_LT((*p.direction - V3(-1, 2, 0) / std::sqrt(5.0)).norm(), 1e-12);
+  // A revolute axis (0, 0, -1) through (1, 2, 5): direction +z, foot point (1, 2, 0).
+  const auto r = screwjet::lieClosure<double>(columns({rev(V3(0, 0, -1), V3(1, 2, 5))}));
+  EXPECT_LT((*r.direction - V3(0, 0, 1)).norm(), 1e-12);
+  EXPECT_LT((*r.point - V3(1, 2, 0)).norm(), 1e-12);
+  EXPECT_EQ(*r.pitch, 0.0);
+  EXPECT_THROW(screwjet::lieClosure<double>(Matrix6X<double>(6, 0)), std::invalid_argument);
+  const Matrix6X<double> one = columns({rev(V3(0, 0, 1), V3::Zero())});
+  EXPECT_THROW(screwjet::motionSpace(planar3RForClosure(), Eigen::Vector3d::Zero().eval(), 9), std::invalid_argument);
+  EXPECT_THROW(screwjet::lieClosure<double>(one, 1.5), std::invalid_argument);
+}
+
 // ---------------------------------------------------------------------------------------------
 // singularity escape
 // ---------------------------------------------------------------------------------------------

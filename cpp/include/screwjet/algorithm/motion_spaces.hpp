@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "screwjet/algorithm/mechanism_tools.hpp"
 #include "screwjet/algorithm/screw_derivatives.hpp"
 #include "screwjet/core/errors.hpp"
 #include "screwjet/core/se3.hpp"
@@ -44,10 +45,12 @@ struct LieClosureTpl {
   Matrix6X<S> basis;  ///< orthonormal (6 x dim)
   SubgroupKind kind = SubgroupKind::Identity;
   int rotation_rank = 0;                 ///< rank of the angular parts
-  std::optional<Vector3<S>> direction;   ///< axis (revolute, helical, prismatic, cylindrical, schoenflies)
+  /// axis (revolute, helical, cylindrical, schoenflies) or translation (prismatic); unit, its
+  /// largest component positive
+  std::optional<Vector3<S>> direction;
   std::optional<Vector3<S>> point;       ///< on the axis, closest to the origin
   std::optional<S> pitch;                ///< helical; planar (0) and pseudo_planar
-  std::optional<Vector3<S>> normal;      ///< planar_translation, planar, pseudo_planar
+  std::optional<Vector3<S>> normal;      ///< planar_translation, planar, pseudo_planar (unit)
   std::optional<Vector3<S>> centre;      ///< spherical
 };
 
@@ -68,13 +71,13 @@ Matrix6X<S> rangeBasis(const Matrix6X<S>& M, S tol, S scale = S(-1)) {
   return svd.matrixU().leftCols(r);
 }
 
-// +v or -v, whichever has its first clearly nonzero coordinate positive (a canonical sign).
+// +v or -v, whichever has its largest-magnitude coordinate positive (the first on ties): the
+// sign convention of every direction and normal of a LieClosure.
 template <typename S>
 Vector3<S> canonicalSign(const Vector3<S>& v) {
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(v(k)) > S(1e-12)) return v(k) < S(0) ? Vector3<S>(-v) : v;
-  }
-  return v;
+  Eigen::Index k = 0;
+  v.cwiseAbs().maxCoeff(&k);
+  return v(k) < S(0) ? Vector3<S>(-v) : v;
 }
 
 }  // namespace internal
@@ -85,14 +88,23 @@ Vector3<S> canonicalSign(const Vector3<S>& v) {
 /// (r_w = 0), revolute or helical (pitch h = w.v / |w|^2); d = 2 planar_translation or
 /// cylindrical; d = 3 translation, spherical (r_w = 3) or planar / pseudo_planar (r_w = 1);
 /// d = 4 schoenflies; d = 6 se3.
-/// \param[in] tol  relative tolerance of every rank decision (see the Python docstring).
-/// \throws std::invalid_argument for non-finite input, or if the numerical closure is not a
-///         subalgebra (only when tol does not fit the noise of the input).
+/// \param[in] screws  6 x n, n >= 1; zero columns generate nothing.
+/// \param[in] tol  relative tolerance of every rank decision: the input's span counts singular
+///                 values above tol * s_max; a bracket of two (orthonormal) basis screws adds a
+///                 direction when its part outside the span exceeds tol; the angular rank counts
+///                 singular values of the basis' angular rows above tol; a pitch is zero when
+///                 |h| <= tol * max(1, |v| / |w|). Noisy input needs tol well above the noise.
+/// \throws std::invalid_argument for an empty or non-finite input, tol outside (0, 1), or if
+///         the numerical closure is not a subalgebra (dimension 5, angular rank 2, degenerate
+///         translations: only when tol does not fit the noise of the input).
 /// \note allocates (small dense SVDs).
 template <typename S>
 LieClosureTpl<S> lieClosure(const Matrix6X<S>& screws, S tol = S(1e-9)) {
+  if (screws.cols() == 0) {
+    internal::fail("screws: expected at least one screw, got an empty set of shape (6, 0)");
+  }
   if (!screws.allFinite()) internal::fail("screws: contains NaN or inf");
-  if (!(tol > S(0) && tol < S(1))) internal::fail("tol: expected a number in (0, 1), got ", tol);
+  internal::checkTolerance(tol);
   Matrix6X<S> B = internal::rangeBasis<S>(screws, tol);
   while (B.cols() > 0 && B.cols() < 6) {
     const Eigen::Index d = B.cols();
@@ -122,10 +134,23 @@ LieClosureTpl<S> lieClosure(const Matrix6X<S>& screws, S tol = S(1e-9)) {
   const Matrix6X<S> T = B * svd.matrixV().rightCols(d - rw);  // pure translations
   auto unit = [](const Vector3<S>& x) { return Vector3<S>(x / x.norm()); };
   auto inconsistent = [&](const char* why) {
-    internal::fail("the numerical closure (dimension ", d, ", angular rank ", rw,
-                   ") is not a subalgebra of se(3)", why, "; the tolerance ", tol,
-                   " does not fit the noise of the input");
+    internal::fail("found a span of dimension ", d, " with angular rank ", rw,
+                   ", which is not a Lie subalgebra of se(3)", why,
+                   "; the input is probably too noisy for tol=", tol,
+                   " (raise tol) or tol is too coarse for it (lower tol)");
   };
+  // An orthonormal basis of the translation directions; there must be d - rw of them.
+  Eigen::Matrix<S, 3, Eigen::Dynamic> Tv(3, 0);
+  if (T.cols() > 0) {
+    const Eigen::JacobiSVD<MatrixX> tsvd(MatrixX(T.bottomRows(3)), Eigen::ComputeThinU);
+    const auto& st = tsvd.singularValues();
+    int rt = 0;
+    if (st(0) > S(0)) {
+      while (rt < st.size() && st(rt) > tol * st(0)) ++rt;
+    }
+    Tv = tsvd.matrixU().leftCols(rt);
+  }
+  if (Tv.cols() != d - rw) inconsistent(" (its translations are degenerate)");
   // The rotation generator (w, v), its pitch (zero within tol) and the axis' foot point.
   auto generator = [&](S& h) {
     const Vector3<S> w = G.col(0).template head<3>(), v = G.col(0).template tail<3>();
@@ -147,11 +172,10 @@ LieClosureTpl<S> lieClosure(const Matrix6X<S>& screws, S tol = S(1e-9)) {
     out.pitch = h;
   } else if (d == 2 && rw == 0) {
     out.kind = SubgroupKind::PlanarTranslation;
-    out.normal = internal::canonicalSign<S>(
-        unit(T.col(0).template tail<3>().cross(T.col(1).template tail<3>())));
+    out.normal = internal::canonicalSign<S>(unit(Vector3<S>(Tv.col(0)).cross(Vector3<S>(Tv.col(1)))));
   } else if (d == 2 && rw == 1) {
     const auto [w, p] = generator(h);
-    if (unit(w).cross(unit(T.col(0).template tail<3>())).norm() > std::sqrt(tol)) {
+    if (unit(w).cross(Vector3<S>(Tv.col(0))).norm() > std::sqrt(tol)) {
       inconsistent(" (the translation is not along the axis)");
     }
     out.kind = SubgroupKind::Cylindrical;
@@ -168,15 +192,15 @@ LieClosureTpl<S> lieClosure(const Matrix6X<S>& screws, S tol = S(1e-9)) {
       rhs.template segment<3>(3 * i) = B.col(i).template tail<3>();
     }
     const Vector3<S> c = A.jacobiSvd(Eigen::ComputeFullU | Eigen::ComputeFullV).solve(rhs);
-    if ((A * c - rhs).norm() > std::sqrt(tol)) inconsistent(" (the rotations share no point)");
+    if ((A * c - rhs).norm() > std::sqrt(tol)) inconsistent(" (the rotations have no common fixed point)");
     out.kind = SubgroupKind::Spherical;
     out.centre = c;
   } else if (d == 3 && rw == 1) {
     const auto [w, p] = generator(h);
     (void)p;
     const Vector3<S> u = unit(w);
-    for (Eigen::Index k = 0; k < T.cols(); ++k) {
-      if (std::abs(u.dot(unit(T.col(k).template tail<3>()))) > std::sqrt(tol)) {
+    for (Eigen::Index k = 0; k < Tv.cols(); ++k) {
+      if (std::abs(u.dot(Vector3<S>(Tv.col(k)))) > std::sqrt(tol)) {
         inconsistent(" (the translations are not normal to the rotation axis)");
       }
     }
@@ -197,13 +221,17 @@ LieClosureTpl<S> lieClosure(const Matrix6X<S>& screws, S tol = S(1e-9)) {
 /// \brief Orthonormal basis (6 x dim) of the span of the spatial joint screws S_i(q) and
 /// their partial derivatives up to `order` (MATH.md §4, §7.3). It lies in the Lie closure of
 /// the joint screws but can be smaller: the derivatives only hold brackets with screws of
-/// earlier joints on the left. \note allocates.
+/// earlier joints on the left.
+/// \param[in] order  0..kMaxOrder: S_i(q) and every d^v S_i / dq_b1..dq_bv with v <= order.
+/// \param[in] tol    relative: singular values above tol * s_max count.
+/// \throws std::invalid_argument for a wrong q, order or tol. \note allocates.
 template <typename S, typename Derived>
 Matrix6X<S> motionSpace(const ChainTpl<S>& chain,
                         const Eigen::MatrixBase<Derived>& q,
                         int order,
                         S tol = S(1e-9)) {
-  if (order < 0 || order > kMaxOrder) internal::fail("order must be in 0..", kMaxOrder, "; got ", order);
+  if (order < 0 || order > kMaxOrder) internal::fail("order: expected an int in 0..", kMaxOrder, ", got ", order);
+  internal::checkTolerance(tol);
   DataTpl<S> data(chain, order, Frame::Spatial);
   if (order == 0) {
     computeJointScrews(chain, data, q);
