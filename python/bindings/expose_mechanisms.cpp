@@ -11,6 +11,7 @@
 
 #include "common.hpp"
 #include "conversions.hpp"
+#include "screwjet/algorithm/local_mobility.hpp"
 #include "screwjet/algorithm/singularity_escape.hpp"
 
 namespace screwjet::python {
@@ -65,6 +66,54 @@ Eigen::VectorXd configuration(int n, const py::handle& q_obj) {
                           ",), a single configuration, got a batch");
   }
   return Eigen::Map<const Eigen::VectorXd>(q.row(0), n);
+}
+
+// (L, m, m) stack of matrices.
+std::vector<Dense> matrixStack(const py::handle& obj, const char* name) {
+  Array a = asArray(obj, name);
+  if (a.ndim() != 3 || a.shape(1) != a.shape(2)) {
+    throw py::value_error(std::string(name) + ": expected shape (L, m, m), got " + shapeOf(a));
+  }
+  requireFinite(a, name);
+  const py::ssize_t L = a.shape(0), m = a.shape(1);
+  std::vector<Dense> out(std::size_t(L), Dense(m, m));
+  for (py::ssize_t l = 0; l < L; ++l) {
+    out[std::size_t(l)] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        a.data() + l * m * m, m, m);
+  }
+  return out;
+}
+
+Loop makeLoop(const py::handle& screws_obj, const py::handle& home_obj, double tol) {
+  const Matrix6X<double> screws = screwSet(screws_obj, "screws");
+  std::optional<Matrix4<double>> home;
+  if (!home_obj.is_none()) home = matrix4(home_obj, "home");
+  return Loop::fromSpatial(screws, home, tol);
+}
+
+py::dict mobilityOut(const LocalMobility& r) {
+  py::list branches, conditions;
+  for (const Dense& B : r.branches) branches.append(matrixOut(B));
+  for (const CompatibilityCondition& c : r.conditions) {
+    py::object forms = py::none();
+    if (c.forms) {
+      const Eigen::Index d = c.forms->empty() ? c.directions.cols() : (*c.forms)[0].rows();
+      forms = stackOut(*c.forms, d, d);
+    }
+    conditions.append(py::make_tuple(c.order, matrixOut(c.directions), c.residual, c.satisfied, forms));
+  }
+  py::dict out;
+  out["first_order_dof"] = r.first_order_dof;
+  out["dof"] = r.dof;
+  out["kind"] = mobilityKindName(r.kind);
+  out["branches"] = branches;
+  out["kernel"] = matrixOut(r.kernel);
+  out["cokernel"] = matrixOut(r.cokernel);
+  out["conditions"] = conditions;
+  out["order"] = r.order;
+  out["tol"] = r.tol;
+  out["notes"] = strings(r.notes);
+  return out;
 }
 
 }  // namespace
@@ -148,6 +197,53 @@ Returns
 -------
 dict with rank, directions (rows, c), forms (c, n, n), sides, kernel (n, n - rank),
 kernel_sides and notes.)doc");
+
+  m.def(
+      "_check_loop",
+      [](const py::handle& screws_obj, const py::handle& home_obj, double tol) {
+        (void)makeLoop(screws_obj, home_obj, tol);
+      },
+      py::arg("screws"), py::arg("home"), py::arg("tol"),
+      R"doc(Private: validates a loop as the C++ Loop::fromSpatial does (raises ValueError).)doc");
+
+  m.def(
+      "_local_mobility",
+      [](const py::handle& screws_obj, const py::handle& q_obj, int order, double tol,
+         double closure_tol) {
+        const Loop loop = makeLoop(screws_obj, py::none(), closure_tol);
+        const Eigen::VectorXd q = configuration(loop.numJoints(), q_obj);
+        LocalMobility r;
+        {
+          py::gil_scoped_release release;
+          r = localMobility(loop, q, order, tol, closure_tol);
+        }
+        return mobilityOut(r);
+      },
+      py::arg("screws"), py::arg("q"), py::arg("order"), py::arg("tol"), py::arg("closure_tol"),
+      R"doc(Private: the C++ localMobility (MATH.md §7.2); use screwjet.local_mobility.
+
+Returns
+-------
+dict with first_order_dof, dof, kind, branches (list of (n, d) arrays), kernel, cokernel,
+conditions (tuples (order, directions, residual, satisfied, forms or None)), order, tol and
+notes.)doc");
+
+  m.def(
+      "_quadric_cone",
+      [](const py::handle& forms_obj, double tol) {
+        const std::vector<Dense> forms = matrixStack(forms_obj, "forms");
+        internal::QuadricCone<double> r;
+        {
+          py::gil_scoped_release release;
+          r = internal::quadricCone<double>(forms, tol);
+        }
+        py::list spaces;
+        for (const Dense& E : r.spaces) spaces.append(matrixOut(E));
+        return py::make_tuple(spaces, r.cone_dim, r.note);
+      },
+      py::arg("forms"), py::arg("tol"),
+      R"doc(Private: the common zero set of quadratic forms a^T A_l a on R^m as a union of
+subspaces (the order-2 step of local_mobility); returns (spaces, cone_dim, note).)doc");
 }
 
 }  // namespace screwjet::python

@@ -309,6 +309,10 @@ class DynamicModel:
     @property
     def inertias(self) -> list[Inertia]:
         ...
+def _check_loop(screws: typing.Any, home: typing.Any, tol: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    """
+    Private: validates a loop as the C++ Loop::fromSpatial does (raises ValueError).
+    """
 def _lie_closure(screws: typing.Any, tol: typing.SupportsFloat | typing.SupportsIndex) -> dict:
     """
     Private: the C++ lieClosure (MATH.md §7.3); use screwjet.lie_closure.
@@ -318,6 +322,16 @@ def _lie_closure(screws: typing.Any, tol: typing.SupportsFloat | typing.Supports
     dict with dim, basis (6, dim), kind, direction, point, pitch, normal, centre (None where they
     do not apply) and rotation_rank.
     """
+def _local_mobility(screws: typing.Any, q: typing.Any, order: typing.SupportsInt | typing.SupportsIndex, tol: typing.SupportsFloat | typing.SupportsIndex, closure_tol: typing.SupportsFloat | typing.SupportsIndex) -> dict:
+    """
+    Private: the C++ localMobility (MATH.md §7.2); use screwjet.local_mobility.
+    
+    Returns
+    -------
+    dict with first_order_dof, dof, kind, branches (list of (n, d) arrays), kernel, cokernel,
+    conditions (tuples (order, directions, residual, satisfied, forms or None)), order, tol and
+    notes.
+    """
 def _motion_space(chain: Chain, q: typing.Any, order: typing.SupportsInt | typing.SupportsIndex, tol: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
     """
     Private: the C++ motionSpace (MATH.md §7.3); use screwjet.motion_space.
@@ -325,6 +339,11 @@ def _motion_space(chain: Chain, q: typing.Any, order: typing.SupportsInt | typin
     Returns
     -------
     (6, dim) array (new): an orthonormal basis of the span of S_i(q) and their derivatives.
+    """
+def _quadric_cone(forms: typing.Any, tol: typing.SupportsFloat | typing.SupportsIndex) -> tuple[list, int, str]:
+    """
+    Private: the common zero set of quadratic forms a^T A_l a on R^m as a union of
+    subspaces (the order-2 step of local_mobility); returns (spaces, cone_dim, note).
     """
 def _singularity_escape(chain: Chain, q: typing.Any, task: str, point: typing.Any, tol: typing.SupportsFloat | typing.SupportsIndex) -> dict:
     """

@@ -55,6 +55,10 @@ TEST(LieClosureConventions, DirectionsHaveTheirLargestComponentPositive) {
   EXPECT_LT((*r.direction - V3(0, 0, 1)).norm(), 1e-12);
   EXPECT_LT((*r.point - V3(1, 2, 0)).norm(), 1e-12);
   EXPECT_EQ(*r.pitch, 0.0);
+  // Tied components: the first decides, whatever the rounding; (0, -1, 1) / sqrt(2) -> (0, 1, -1).
+  const V3 tied = V3(0, -1, 1).normalized();
+  const auto t = screwjet::lieClosure<double>(columns({rev(tied, V3(0.3, 0, 0))}));
+  EXPECT_LT((*t.direction + tied).norm(), 1e-12);
   EXPECT_THROW(screwjet::lieClosure<double>(Matrix6X<double>(6, 0)), std::invalid_argument);
   const Matrix6X<double> one = columns({rev(V3(0, 0, 1), V3::Zero())});
   EXPECT_THROW(screwjet::motionSpace(planar3RForClosure(), Eigen::Vector3d::Zero().eval(), 9), std::invalid_argument);
@@ -211,6 +215,306 @@ TEST(SingularityEscape, RejectsBadInput) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "task: expected 'pose' or 'position', got 'speed'");
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// local mobility of closed loops
+// ---------------------------------------------------------------------------------------------
+
+using Points = std::vector<Eigen::Vector2d>;
+using screwjet::Loop;
+using screwjet::MobilityKind;
+
+// Loop ground - joint 0 - body 1 - ... - joint n-1 - ground, revolute about z at the points.
+Loop planarLoop(const Points& points) {
+  std::vector<screwjet::Vector6<double>> cols;
+  for (const auto& p : points) cols.push_back(rev(V3(0, 0, 1), V3(p.x(), p.y(), 0)));
+  return Loop::fromSpatial(columns(cols));
+}
+
+// Joint angles of the planar loop at `points` relative to `ref`: q_i is the rotation of body
+// i+1 relative to body i (bodies 0 and n are ground), as in exp(Y_0 q_0) ... exp(Y_{n-1} q_{n-1}).
+VecX relativeAngles(const Points& points, const Points& ref) {
+  const int n = int(points.size());
+  auto turn = [&](int i) {
+    if (i % n == 0) return 0.0;
+    const Eigen::Vector2d v0 = ref[std::size_t(i)] - ref[std::size_t(i - 1)];
+    const Eigen::Vector2d v = points[std::size_t(i)] - points[std::size_t(i - 1)];
+    return std::atan2(v0.x() * v.y() - v0.y() * v.x(), v0.dot(v));
+  };
+  VecX q(n);
+  for (int i = 0; i < n; ++i) q(i) = turn(i + 1) - turn(i);
+  return q;
+}
+
+// The intersections of the circles (c1, r1) and (c2, r2): first on the left of c1 -> c2.
+std::pair<Eigen::Vector2d, Eigen::Vector2d> circles(const Eigen::Vector2d& c1, double r1,
+                                                    const Eigen::Vector2d& c2, double r2) {
+  const double d = (c2 - c1).norm();
+  const double a = (r1 * r1 - r2 * r2 + d * d) / (2 * d);
+  const double h = std::sqrt(std::max(r1 * r1 - a * a, 0.0));
+  const Eigen::Vector2d e = (c2 - c1) / d, m = c1 + a * e, perp(-e.y(), e.x());
+  return {m + h * perp, m - h * perp};
+}
+
+// Central difference of the joint angles along a one-parameter motion of the joint points.
+template <typename Motion>
+VecX tangent(Motion&& motion, const Points& ref, double h = 1e-6) {
+  return (relativeAngles(motion(h), ref) - relativeAngles(motion(-h), ref)) / (2 * h);
+}
+
+bool sameSpan(const MatX& E, const MatX& F, double tol = 1e-6) {
+  if (E.cols() != F.cols()) return false;
+  const MatX Qe = screwjet::internal::orthonormalize<double>(E), Qf = screwjet::internal::orthonormalize<double>(F);
+  return (Qe * Qe.transpose() - Qf * Qf.transpose()).cwiseAbs().maxCoeff() < tol;
+}
+
+TEST(LocalMobility, GenericFourBarIsRegularWithOneDof) {
+  const Eigen::Vector2d A(0, 0), D(2.5, 0);
+  auto pose = [&](double phi) {
+    const Eigen::Vector2d B = A + Eigen::Vector2d(std::cos(phi), std::sin(phi));
+    return Points{A, B, circles(B, 2.0, D, 1.6).first, D};
+  };
+  const Points ref = pose(1.1);
+  const auto m = screwjet::localMobility(planarLoop(ref), VecX::Zero(4).eval(), 4);
+  EXPECT_EQ(m.kind, MobilityKind::Regular);
+  EXPECT_EQ(m.first_order_dof, 1);
+  EXPECT_EQ(m.dof, 1);
+  ASSERT_EQ(m.branches.size(), 1u);
+  EXPECT_TRUE(sameLine(m.branches[0].col(0), tangent([&](double t) { return pose(1.1 + t); }, ref)));
+  std::vector<int> orders;
+  for (const auto& c : m.conditions) {
+    EXPECT_TRUE(c.satisfied) << "order " << c.order;
+    orders.push_back(c.order);
+  }
+  EXPECT_EQ(orders, (std::vector<int>{2, 3, 4}));
+}
+
+TEST(LocalMobility, FiveBarHasTwoDof) {
+  const Eigen::Vector2d A(0, 0), E(3, 0);
+  auto pose = [&](double p1, double p2) {
+    const Eigen::Vector2d B = A + Eigen::Vector2d(std::cos(p1), std::sin(p1));
+    const Eigen::Vector2d D = E + 1.2 * Eigen::Vector2d(std::cos(p2), std::sin(p2));
+    return Points{A, B, circles(B, 1.8, D, 1.7).first, D, E};
+  };
+  const Points ref = pose(1.2, 1.9);
+  const auto m = screwjet::localMobility(planarLoop(ref), VecX::Zero(5).eval(), 3);
+  EXPECT_EQ(m.kind, MobilityKind::Regular);
+  EXPECT_EQ(m.first_order_dof, 2);
+  EXPECT_EQ(m.dof, 2);
+  ASSERT_EQ(m.branches.size(), 1u);
+  MatX T(5, 2);
+  T.col(0) = tangent([&](double t) { return pose(1.2 + t, 1.9); }, ref);
+  T.col(1) = tangent([&](double t) { return pose(1.2, 1.9 + t); }, ref);
+  EXPECT_TRUE(sameSpan(m.branches[0], T, 1e-7));
+}
+
+TEST(LocalMobility, FlatParallelogramBifurcates) {
+  // AB = CD = 1, BC = AD = 2, folded flat: A = 0, B = 1, C = 3, D = 2 on the x-axis.
+  const Eigen::Vector2d A(0, 0), D(2, 0);
+  const Points ref{A, {1, 0}, {3, 0}, D};
+  auto parallelogram = [&](double t) {
+    const Eigen::Vector2d B(std::cos(t), std::sin(t));
+    return Points{A, B, B + Eigen::Vector2d(2, 0), D};
+  };
+  auto anti = [&](double t) {  // the other circle intersection: the crossed four-bar
+    const Eigen::Vector2d B(std::cos(t), std::sin(t));
+    const auto [C1, C2] = circles(B, 2.0, D, 1.0);
+    const Eigen::Vector2d far = (C1 - B - Eigen::Vector2d(2, 0)).norm() > (C2 - B - Eigen::Vector2d(2, 0)).norm() ? C1 : C2;
+    return Points{A, B, far, D};
+  };
+  const VecX t_par = tangent(parallelogram, ref), t_anti = tangent(anti, ref);
+  ASSERT_TRUE(sameLine(t_par, Eigen::Vector4d(1, -1, 1, -1)));
+  ASSERT_FALSE(sameLine(t_par, t_anti, 1e-3));
+  const Loop loop = planarLoop(ref);
+  const auto m = screwjet::localMobility(loop, VecX::Zero(4).eval(), 4);
+  EXPECT_EQ(m.kind, MobilityKind::Bifurcation);
+  EXPECT_EQ(m.first_order_dof, 2);
+  EXPECT_EQ(m.dof, 1);
+  ASSERT_EQ(m.branches.size(), 2u);
+  const bool found_par = sameLine(m.branches[0].col(0), t_par, 1e-6) || sameLine(m.branches[1].col(0), t_par, 1e-6);
+  const bool found_anti =
+      sameLine(m.branches[0].col(0), t_anti, 1e-5) || sameLine(m.branches[1].col(0), t_anti, 1e-5);
+  EXPECT_TRUE(found_par);
+  EXPECT_TRUE(found_anti);
+  int order2 = 0;
+  for (const auto& c : m.conditions) {
+    if (c.order == 2) {
+      ++order2;
+      EXPECT_FALSE(c.satisfied);  // the forms do not vanish on ker J
+      ASSERT_TRUE(c.forms.has_value());
+      EXPECT_EQ(c.forms->size(), std::size_t(m.cokernel.cols()));
+      // The forms are u_l^T V' along q' = K a (the time recursion, MATH.md §6).
+      screwjet::TimeData t(loop.chain(), 1);
+      const Eigen::Vector2d a(0.3, -1.1);
+      screwjet::RowMatrixX<double> qs = screwjet::RowMatrixX<double>::Zero(3, 4);
+      qs.row(1) = (m.kernel * a).transpose();
+      screwjet::computeTwistDerivatives(loop.chain(), t, qs);
+      for (Eigen::Index l = 0; l < m.cokernel.cols(); ++l) {
+        EXPECT_NEAR(m.cokernel.col(l).dot(t.twists.col(1)), a.dot((*c.forms)[std::size_t(l)] * a), 1e-12);
+      }
+    } else {
+      EXPECT_TRUE(c.satisfied) << "order " << c.order;
+    }
+  }
+  EXPECT_EQ(order2, 1);
+  // Another closed configuration of the same loop: q_0 = 2 pi.
+  const auto again = screwjet::localMobility(loop, Eigen::Vector4d(2 * M_PI, 0, 0, 0), 2);
+  EXPECT_EQ(again.kind, MobilityKind::Bifurcation);
+}
+
+TEST(LocalMobility, FlatTriangleIsShakyAndAProperOneIsRigid) {
+  // Sides 1, 1, 2: the triangle inequality is tight, so it is rigid, yet the middle joint can
+  // move normal to the line at first order.
+  const auto flat = screwjet::localMobility(planarLoop({{0, 0}, {1, 0}, {2, 0}}), VecX::Zero(3).eval());
+  EXPECT_EQ(flat.kind, MobilityKind::Shaky);
+  EXPECT_EQ(flat.first_order_dof, 1);
+  EXPECT_EQ(flat.dof, 0);
+  EXPECT_TRUE(flat.branches.empty());
+  const auto proper = screwjet::localMobility(planarLoop({{0, 0}, {1, 0}, {0.3, 0.8}}), VecX::Zero(3).eval());
+  EXPECT_EQ(proper.kind, MobilityKind::Regular);
+  EXPECT_EQ(proper.first_order_dof, 0);
+  EXPECT_EQ(proper.dof, 0);
+  // Ground 4 = 1 + 1 + 1 + 1: a stretched pentagon is rigid with a 3-dimensional ker J.
+  const auto stretched =
+      screwjet::localMobility(planarLoop({{0, 0}, {1, 0}, {2, 0}, {3, 0}, {4, 0}}), VecX::Zero(5).eval());
+  EXPECT_EQ(stretched.kind, MobilityKind::Shaky);
+  EXPECT_EQ(stretched.first_order_dof, 3);
+  EXPECT_EQ(stretched.dof, 0);
+}
+
+TEST(LocalMobility, FoldedFiveBarIsACurvedCone) {
+  // Collinear but not stretched (links 2, 1, 2, 1.5, ground 1.5): a five-bar keeps its two
+  // degrees of freedom, and the order-2 cone in the 3-dimensional ker J is a quadric cone.
+  const auto m = screwjet::localMobility(planarLoop({{0, 0}, {2, 0}, {1, 0}, {3, 0}, {1.5, 0}}), VecX::Zero(5).eval());
+  EXPECT_EQ(m.first_order_dof, 3);
+  EXPECT_EQ(m.dof, 2);
+  EXPECT_EQ(m.kind, MobilityKind::Bifurcation);
+  bool noted = false;
+  for (const auto& note : m.notes) noted = noted || note.find("curved cone of dimension 2") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
+TEST(LocalMobility, QuadricConeOfTwoPlanes) {
+  // a1 a2 = 0: the planes a1 = 0 and a2 = 0.
+  MatX A = MatX::Zero(3, 3);
+  A(0, 1) = A(1, 0) = 0.5;
+  const auto cone = screwjet::internal::quadricCone<double>({A}, 1e-8);
+  EXPECT_EQ(cone.cone_dim, 0);
+  ASSERT_EQ(cone.spaces.size(), 2u);
+  const MatX I = MatX::Identity(3, 3);
+  const MatX p1 = I(Eigen::all, std::vector<int>{1, 2}), p2 = I(Eigen::all, std::vector<int>{0, 2});
+  EXPECT_TRUE((sameSpan(cone.spaces[0], p1) && sameSpan(cone.spaces[1], p2)) ||
+              (sameSpan(cone.spaces[0], p2) && sameSpan(cone.spaces[1], p1)));
+}
+
+// Standard DH: Rz(theta) Tx(a) Rx(alpha).
+Matrix4<double> dh(double theta, double a, double alpha) {
+  Matrix4<double> T;
+  const double ct = std::cos(theta), st = std::sin(theta), ca = std::cos(alpha), sa = std::sin(alpha);
+  T << ct, -st * ca, st * sa, a * ct, st, ct * ca, -ct * sa, a * st, 0, sa, ca, 0, 0, 0, 0, 1;
+  return T;
+}
+
+TEST(LocalMobility, BennettLinkageMovesWithOneDof) {
+  const double alpha = 0.5, beta = 1.1, a = 1.0, b = a * std::sin(beta) / std::sin(alpha);
+  // Closed form: tan(t1 / 2) tan(t2 / 2) = sin((b + a) / 2) / sin((b - a) / 2), t3 = -t1, t4 = -t2.
+  auto angles = [&](double t1) {
+    const double k = std::sin((beta + alpha) / 2) / std::sin((beta - alpha) / 2);
+    const double t2 = 2 * std::atan(k / std::tan(t1 / 2));
+    return Eigen::Vector4d(t1, t2, -t1, -t2);
+  };
+  const double links[4][2] = {{a, alpha}, {b, beta}, {a, alpha}, {b, beta}};
+  const Eigen::Vector4d theta = angles(0.9);
+  Matrix4<double> F = Matrix4<double>::Identity();
+  std::vector<screwjet::Vector6<double>> cols;
+  for (int i = 0; i < 4; ++i) {
+    cols.push_back(rev(F.block<3, 1>(0, 2), F.block<3, 1>(0, 3)));
+    F = F * dh(theta(i), links[i][0], links[i][1]);
+  }
+  ASSERT_LT((F - Matrix4<double>::Identity()).norm(), 1e-12);  // the DH chain closes
+  const Loop loop = Loop::fromSpatial(columns(cols), F);
+  const auto m = screwjet::localMobility(loop, Eigen::Vector4d::Zero(), 5);
+  EXPECT_EQ(m.kind, MobilityKind::Regular);  // although Kutzbach counts 6 (4 - 1) - 5 * 4 = -2
+  EXPECT_EQ(m.first_order_dof, 1);
+  EXPECT_EQ(m.dof, 1);
+  ASSERT_EQ(m.branches.size(), 1u);
+  const double h = 1e-6;
+  EXPECT_TRUE(sameLine(m.branches[0].col(0), (angles(0.9 + h) - angles(0.9 - h)) / (2 * h)));
+  for (const auto& c : m.conditions) EXPECT_TRUE(c.satisfied) << "order " << c.order;
+  // Nearby closed configurations close the product of exponentials too (the loop's meaning).
+  const Eigen::Vector4d dq = angles(0.95) - theta;
+  EXPECT_LT((screwjet::forwardKinematics(loop.chain(), dq) - Matrix4<double>::Identity()).norm(), 1e-12);
+}
+
+TEST(LocalMobility, SphericalFourBarMovesWithOneDof) {
+  const V3 c(0.3, -0.2, 0.5);
+  std::vector<V3> w{V3(0, 0, 1)};
+  const std::pair<double, V3> turns[] = {{0.7, V3(1, 0, 0)}, {0.9, V3(0, 1, 0)}, {0.6, V3(1, 1, 0)}};
+  for (const auto& [angle, axis] : turns) w.push_back(Eigen::AngleAxisd(angle, axis.normalized()) * w.back());
+  std::vector<screwjet::Vector6<double>> cols;
+  Eigen::Matrix<double, 3, 4> W;
+  for (int i = 0; i < 4; ++i) {
+    cols.push_back(rev(w[std::size_t(i)], c));
+    W.col(i) = w[std::size_t(i)];
+  }
+  const auto m = screwjet::localMobility(Loop::fromSpatial(columns(cols)), Eigen::Vector4d::Zero(), 4);
+  EXPECT_EQ(m.kind, MobilityKind::Regular);
+  EXPECT_EQ(m.first_order_dof, 1);
+  EXPECT_EQ(m.dof, 1);
+  // sum q'_i w_i = 0 (the linear parts follow, all axes pass through c): the dependency of four
+  // vectors of R^3 by Cramer's rule.
+  auto det = [&](int i, int j, int k) {
+    Eigen::Matrix3d M;
+    M << W.col(i), W.col(j), W.col(k);
+    return M.determinant();
+  };
+  ASSERT_EQ(m.branches.size(), 1u);
+  EXPECT_TRUE(sameLine(m.branches[0].col(0), Eigen::Vector4d(det(1, 2, 3), -det(0, 2, 3), det(0, 1, 3), -det(0, 1, 2)),
+                       1e-10));
+}
+
+TEST(LocalMobility, GenericSpatialFourBarIsRigid) {
+  std::mt19937 gen(11);
+  std::normal_distribution<double> normal;
+  std::vector<screwjet::Vector6<double>> cols;
+  for (int i = 0; i < 4; ++i) {
+    cols.push_back(rev(V3(normal(gen), normal(gen), normal(gen)), V3(normal(gen), normal(gen), normal(gen))));
+  }
+  const auto m = screwjet::localMobility(Loop::fromSpatial(columns(cols)), Eigen::Vector4d::Zero());
+  EXPECT_EQ(m.kind, MobilityKind::Regular);
+  EXPECT_EQ(m.first_order_dof, 0);
+  EXPECT_EQ(m.dof, 0);
+}
+
+TEST(LocalMobility, RejectsBadInput) {
+  EXPECT_THROW(Loop::fromSpatial(Matrix6X<double>(6, 0)), std::invalid_argument);
+  const Matrix6X<double> two = columns({rev(V3(0, 0, 1), V3::Zero()), rev(V3(0, 0, 1), V3(1, 0, 0))});
+  Matrix4<double> off = Matrix4<double>::Identity();
+  off(0, 3) = 0.5;
+  try {
+    (void)Loop::fromSpatial(two, off);
+    ADD_FAILURE() << "a home pose other than I was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the screws do not close the loop"), std::string::npos);
+  }
+  Matrix6X<double> nan = two;
+  nan(0, 0) = std::nan("");
+  EXPECT_THROW(Loop::fromSpatial(nan), std::invalid_argument);
+  const Loop loop = planarLoop({{0, 0}, {1, 0}, {3, 0}, {2, 0}});
+  try {
+    (void)screwjet::localMobility(loop, Eigen::Vector4d(0.1, 0, 0, 0));
+    ADD_FAILURE() << "an open configuration was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("q does not close the loop: expected fk(q) = I"), std::string::npos);
+  }
+  EXPECT_THROW(screwjet::localMobility(loop, Eigen::Vector3d::Zero().eval()), std::invalid_argument);
+  EXPECT_THROW(screwjet::localMobility(loop, Eigen::Vector4d(NAN, 0, 0, 0)), std::invalid_argument);
+  EXPECT_THROW(screwjet::localMobility(loop, Eigen::Vector4d::Zero(), 0), std::invalid_argument);
+  EXPECT_THROW(screwjet::localMobility(loop, Eigen::Vector4d::Zero(), screwjet::kMaxMobilityOrder + 1),
+               std::invalid_argument);
+  EXPECT_THROW(screwjet::localMobility(loop, Eigen::Vector4d::Zero(), 3, 0.0), std::invalid_argument);
+  EXPECT_THROW(screwjet::localMobility(loop, Eigen::Vector4d::Zero(), 3, 1e-8, 2.0), std::invalid_argument);
 }
 
 }  // namespace

@@ -30,4 +30,6 @@
 #include "screwjet/algorithm/inverse_kinematics.hpp"
 #include "screwjet/algorithm/motion_spaces.hpp"
 #include "screwjet/algorithm/singularity_escape.hpp"
+#include "screwjet/model/loop.hpp"
+#include "screwjet/algorithm/local_mobility.hpp"
 #include "screwjet/algorithm/dynamics.hpp"

@@ -116,13 +116,16 @@ DenseMatrix<S> orthonormalize(const DenseMatrix<S>& E) {
   return qr.householderQ() * DenseMatrix<S>::Identity(E.rows(), E.cols());
 }
 
-/// x with its largest-magnitude component made positive (the first one on ties).
+/// x with its largest-magnitude component made positive. Components within a relative 1e-9
+/// of the largest count as tied and the first of them decides, so that rounding noise cannot
+/// flip the sign of, e.g., (1, -1, 0) / sqrt(2).
 template <typename S, typename Derived>
-Eigen::Matrix<S, Eigen::Dynamic, 1> canonicalSignLargest(const Eigen::MatrixBase<Derived>& x) {
-  Eigen::Matrix<S, Eigen::Dynamic, 1> out = x;
+Eigen::Matrix<S, Derived::RowsAtCompileTime, 1> canonicalSignLargest(const Eigen::MatrixBase<Derived>& x) {
+  Eigen::Matrix<S, Derived::RowsAtCompileTime, 1> out = x;
   if (out.size() == 0) return out;
+  const S largest = out.cwiseAbs().maxCoeff();
   Eigen::Index k = 0;
-  out.cwiseAbs().maxCoeff(&k);
+  while (k + 1 < out.size() && std::abs(out(k)) < largest * (S(1) - S(1e-9))) ++k;
   if (out(k) < S(0)) out = -out;
   return out;
 }

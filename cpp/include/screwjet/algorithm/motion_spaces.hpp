@@ -71,13 +71,11 @@ Matrix6X<S> rangeBasis(const Matrix6X<S>& M, S tol, S scale = S(-1)) {
   return svd.matrixU().leftCols(r);
 }
 
-// +v or -v, whichever has its largest-magnitude coordinate positive (the first on ties): the
-// sign convention of every direction and normal of a LieClosure.
+// +v or -v, whichever has its largest-magnitude coordinate positive: the sign convention of
+// every direction and normal of a LieClosure (see canonicalSignLargest for ties).
 template <typename S>
 Vector3<S> canonicalSign(const Vector3<S>& v) {
-  Eigen::Index k = 0;
-  v.cwiseAbs().maxCoeff(&k);
-  return v(k) < S(0) ? Vector3<S>(-v) : v;
+  return canonicalSignLargest<S>(v);
 }
 
 }  // namespace internal
