@@ -1,0 +1,249 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Private _core entry points of the mechanism analyses (MATH.md §7.2-7.4): lie closure, motion
+// space, singularity escape, loop checks and local mobility. They return plain data (numpy
+// arrays, tuples, strings, dicts); python/screwjet/{motion_spaces,singularity,loops}.py
+// validate the input and build the public frozen dataclasses from it.
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common.hpp"
+#include "conversions.hpp"
+#include "screwjet/algorithm/local_mobility.hpp"
+#include "screwjet/algorithm/singularity_escape.hpp"
+
+namespace screwjet::python {
+
+namespace {
+
+using Dense = internal::DenseMatrix<double>;
+
+// A new C-ordered (rows, cols) array holding M.
+py::array_t<double> matrixOut(const Dense& M) {
+  py::array_t<double> out({py::ssize_t(M.rows()), py::ssize_t(M.cols())});
+  if (M.size() > 0) {
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        out.mutable_data(), M.rows(), M.cols()) = M;
+  }
+  return out;
+}
+
+// A new (count, rows, cols) array from equally sized matrices (rows x cols when count = 0).
+py::array_t<double> stackOut(const std::vector<Dense>& Ms, Eigen::Index rows, Eigen::Index cols) {
+  py::array_t<double> out({py::ssize_t(Ms.size()), py::ssize_t(rows), py::ssize_t(cols)});
+  for (std::size_t k = 0; k < Ms.size(); ++k) {
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        out.mutable_data() + std::ptrdiff_t(k) * rows * cols, rows, cols) = Ms[k];
+  }
+  return out;
+}
+
+py::object optionalVector(const std::optional<Vector3<double>>& v) {
+  if (!v) return py::none();
+  py::array_t<double> out(py::ssize_t(3));
+  Eigen::Map<Vector3<double>>(out.mutable_data()) = *v;
+  return std::move(out);
+}
+
+py::tuple names(const std::vector<EscapeSide>& sides) {
+  py::tuple out(sides.size());
+  for (std::size_t k = 0; k < sides.size(); ++k) out[k] = py::str(escapeSideName(sides[k]));
+  return out;
+}
+
+py::tuple strings(const std::vector<std::string>& notes) {
+  py::tuple out(notes.size());
+  for (std::size_t k = 0; k < notes.size(); ++k) out[k] = py::str(notes[k]);
+  return out;
+}
+
+Eigen::VectorXd configuration(int n, const py::handle& q_obj) {
+  const Configurations q = asConfigurations(q_obj, n);
+  if (q.batch >= 0) {
+    throw py::value_error("q: expected shape (" + std::to_string(n) +
+                          ",), a single configuration, got a batch");
+  }
+  return Eigen::Map<const Eigen::VectorXd>(q.row(0), n);
+}
+
+// (L, m, m) stack of matrices.
+std::vector<Dense> matrixStack(const py::handle& obj, const char* name) {
+  Array a = asArray(obj, name);
+  if (a.ndim() != 3 || a.shape(1) != a.shape(2)) {
+    throw py::value_error(std::string(name) + ": expected shape (L, m, m), got " + shapeOf(a));
+  }
+  requireFinite(a, name);
+  const py::ssize_t L = a.shape(0), m = a.shape(1);
+  std::vector<Dense> out(std::size_t(L), Dense(m, m));
+  for (py::ssize_t l = 0; l < L; ++l) {
+    out[std::size_t(l)] = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        a.data() + l * m * m, m, m);
+  }
+  return out;
+}
+
+Loop makeLoop(const py::handle& screws_obj, const py::handle& home_obj, double tol) {
+  const Matrix6X<double> screws = screwSet(screws_obj, "screws");
+  std::optional<Matrix4<double>> home;
+  if (!home_obj.is_none()) home = matrix4(home_obj, "home");
+  return Loop::fromSpatial(screws, home, tol);
+}
+
+py::dict mobilityOut(const LocalMobility& r) {
+  py::list branches, conditions;
+  for (const Dense& B : r.branches) branches.append(matrixOut(B));
+  for (const CompatibilityCondition& c : r.conditions) {
+    py::object forms = py::none();
+    if (c.forms) {
+      const Eigen::Index d = c.forms->empty() ? c.directions.cols() : (*c.forms)[0].rows();
+      forms = stackOut(*c.forms, d, d);
+    }
+    conditions.append(py::make_tuple(c.order, matrixOut(c.directions), c.residual, c.satisfied, forms));
+  }
+  py::dict out;
+  out["first_order_dof"] = r.first_order_dof;
+  out["dof"] = r.dof;
+  out["kind"] = mobilityKindName(r.kind);
+  out["branches"] = branches;
+  out["kernel"] = matrixOut(r.kernel);
+  out["cokernel"] = matrixOut(r.cokernel);
+  out["conditions"] = conditions;
+  out["order"] = r.order;
+  out["tol"] = r.tol;
+  out["notes"] = strings(r.notes);
+  return out;
+}
+
+}  // namespace
+
+void exposeMechanisms(py::module_& m) {
+  m.def(
+      "_lie_closure",
+      [](const py::handle& screws_obj, double tol) {
+        const Matrix6X<double> screws = screwSet(screws_obj, "screws");
+        LieClosureTpl<double> r;
+        {
+          py::gil_scoped_release release;
+          r = lieClosure<double>(screws, tol);
+        }
+        py::dict out;
+        out["dim"] = r.dim;
+        out["basis"] = matrixOut(r.basis);
+        out["kind"] = subgroupName(r.kind);
+        out["direction"] = optionalVector(r.direction);
+        out["point"] = optionalVector(r.point);
+        out["pitch"] = r.pitch ? py::object(py::float_(*r.pitch)) : py::none();
+        out["normal"] = optionalVector(r.normal);
+        out["centre"] = optionalVector(r.centre);
+        out["rotation_rank"] = r.rotation_rank;
+        return out;
+      },
+      py::arg("screws"), py::arg("tol"),
+      R"doc(Private: the C++ lieClosure (MATH.md §7.3); use screwjet.lie_closure.
+
+Returns
+-------
+dict with dim, basis (6, dim), kind, direction, point, pitch, normal, centre (None where they
+do not apply) and rotation_rank.)doc");
+
+  m.def(
+      "_motion_space",
+      [](const PyChain& c, const py::handle& q_obj, int order, double tol) {
+        const Eigen::VectorXd q = configuration(c.chain().dof(), q_obj);
+        Matrix6X<double> basis;
+        {
+          py::gil_scoped_release release;
+          basis = motionSpace(c.chain(), q, order, tol);
+        }
+        return matrixOut(basis);
+      },
+      py::arg("chain"), py::arg("q"), py::arg("order"), py::arg("tol"),
+      R"doc(Private: the C++ motionSpace (MATH.md §7.3); use screwjet.motion_space.
+
+Returns
+-------
+(6, dim) array (new): an orthonormal basis of the span of S_i(q) and their derivatives.)doc");
+
+  m.def(
+      "_singularity_escape",
+      [](const PyChain& c, const py::handle& q_obj, const std::string& task_name,
+         const py::handle& point_obj, double tol) {
+        const Eigen::VectorXd q = configuration(c.chain().dof(), q_obj);
+        const EscapeTask task = parseEscapeTask(task_name);
+        std::optional<Vector3<double>> point;
+        if (!point_obj.is_none()) point = vector3(point_obj, "point");
+        SingularityEscape r;
+        {
+          py::gil_scoped_release release;
+          r = singularityEscape(c.chain(), q, task, point, tol);
+        }
+        const Eigen::Index n = c.chain().dof();
+        py::dict out;
+        out["rank"] = r.rank;
+        out["directions"] = matrixOut(r.directions);
+        out["forms"] = stackOut(r.forms, n, n);
+        out["sides"] = names(r.sides);
+        out["kernel"] = matrixOut(r.kernel);
+        out["kernel_sides"] = names(r.kernel_sides);
+        out["notes"] = strings(r.notes);
+        return out;
+      },
+      py::arg("chain"), py::arg("q"), py::arg("task"), py::arg("point"), py::arg("tol"),
+      R"doc(Private: the C++ singularityEscape (MATH.md §7.4); use screwjet.singularity_escape.
+
+Returns
+-------
+dict with rank, directions (rows, c), forms (c, n, n), sides, kernel (n, n - rank),
+kernel_sides and notes.)doc");
+
+  m.def(
+      "_check_loop",
+      [](const py::handle& screws_obj, const py::handle& home_obj, double tol) {
+        (void)makeLoop(screws_obj, home_obj, tol);
+      },
+      py::arg("screws"), py::arg("home"), py::arg("tol"),
+      R"doc(Private: validates a loop as the C++ Loop::fromSpatial does (raises ValueError).)doc");
+
+  m.def(
+      "_local_mobility",
+      [](const py::handle& screws_obj, const py::handle& q_obj, int order, double tol,
+         double closure_tol) {
+        const Loop loop = makeLoop(screws_obj, py::none(), closure_tol);
+        const Eigen::VectorXd q = configuration(loop.numJoints(), q_obj);
+        LocalMobility r;
+        {
+          py::gil_scoped_release release;
+          r = localMobility(loop, q, order, tol, closure_tol);
+        }
+        return mobilityOut(r);
+      },
+      py::arg("screws"), py::arg("q"), py::arg("order"), py::arg("tol"), py::arg("closure_tol"),
+      R"doc(Private: the C++ localMobility (MATH.md §7.2); use screwjet.local_mobility.
+
+Returns
+-------
+dict with first_order_dof, dof, kind, branches (list of (n, d) arrays), kernel, cokernel,
+conditions (tuples (order, directions, residual, satisfied, forms or None)), order, tol and
+notes.)doc");
+
+  m.def(
+      "_quadric_cone",
+      [](const py::handle& forms_obj, double tol) {
+        const std::vector<Dense> forms = matrixStack(forms_obj, "forms");
+        internal::QuadricCone<double> r;
+        {
+          py::gil_scoped_release release;
+          r = internal::quadricCone<double>(forms, tol);
+        }
+        py::list spaces;
+        for (const Dense& E : r.spaces) spaces.append(matrixOut(E));
+        return py::make_tuple(spaces, r.cone_dim, r.note);
+      },
+      py::arg("forms"), py::arg("tol"),
+      R"doc(Private: the common zero set of quadratic forms a^T A_l a on R^m as a union of
+subspaces (the order-2 step of local_mobility); returns (spaces, cone_dim, note).)doc");
+}
+
+}  // namespace screwjet::python
