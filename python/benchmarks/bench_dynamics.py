@@ -29,6 +29,9 @@ import statistics
 import sys
 import time
 
+# One BLAS thread, before numpy loads (idle OpenBLAS workers spin and slow the timed calls).
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import numpy as np
 import screwjet as sj
 

@@ -17,6 +17,9 @@ from __future__ import annotations
 
 import os
 
+# One BLAS thread, set before numpy is imported: after any BLAS call (model set-up does some)
+# OpenBLAS's idle workers spin on the other core and slow every timed call by up to 2x.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 # One intra-op thread for XLA, set before jax is imported.
 os.environ["XLA_FLAGS"] = (
     os.environ.get("XLA_FLAGS", "")
@@ -70,7 +73,7 @@ class Timer:
         self.repeats = 3 if quick else 7
         self.slow_repeats = 1 if quick else 3
 
-    def __call__(self, fn: Callable[[], object]) -> float:
+    def _calibrate(self, fn: Callable[[], object]) -> tuple[int, float]:
         fn()  # warm-up (caches, workspace pools, jit)
         number = 1
         while True:
@@ -79,16 +82,27 @@ class Timer:
                 fn()
             dt = time.perf_counter() - t0
             if dt >= self.min_time:
-                break
+                return number, dt / number
             number *= 2 if dt * 2 >= self.min_time else 10 if dt * 10 < self.min_time else 5
-        times = [dt / number]
-        reps = self.repeats if dt / number < 0.5 else self.slow_repeats
-        for _ in range(reps - 1):
-            t0 = time.perf_counter()
-            for _ in range(number):
-                fn()
-            times.append((time.perf_counter() - t0) / number)
-        return statistics.median(times) * 1e6
+
+    def __call__(self, fn: Callable[[], object]) -> float:
+        return self.many(fn)[0]
+
+    def many(self, *fns: Callable[[], object]) -> list[float]:
+        """Medians (µs per call) of several functions timed in alternating rounds, so that a
+        slow drift of the machine (other tenants, clock changes) shifts all of them alike and
+        their ratios stay put."""
+        calibrated = [self._calibrate(fn) for fn in fns]
+        slow = max(per for _, per in calibrated) >= 0.5
+        reps = self.slow_repeats if slow else self.repeats
+        times: list[list[float]] = [[] for _ in fns]
+        for _ in range(reps):
+            for k, (fn, (number, _)) in enumerate(zip(fns, calibrated)):
+                t0 = time.perf_counter()
+                for _ in range(number):
+                    fn()
+                times[k].append((time.perf_counter() - t0) / number)
+        return [statistics.median(t) * 1e6 for t in times]
 
 
 def rel_err(a, b) -> float:
@@ -331,7 +345,6 @@ def bench_chain(name: str, chain: sj.Chain, q: np.ndarray, T: Timer, table: Tabl
 
     # Jacobian and order 1 against Pinocchio
     J = sj.jacobian(chain, q, "spatial")
-    t_sj = T(lambda: sj.jacobian(chain, q, "spatial"))
     if pin is not None:
         model, data, tip = pinocchio_model(chain)
         pin.framesForwardKinematics(model, data, q)
@@ -343,19 +356,23 @@ def bench_chain(name: str, chain: sj.Chain, q: np.ndarray, T: Timer, table: Tabl
             return pin.getJointJacobian(model, data, n, pin.WORLD)
 
         e = check("Jacobian", swap(pin_jac()), J)
+        t_sj, t_pin = T.many(lambda: sj.jacobian(chain, q, "spatial"), pin_jac)
         table.add(
-            name, "Jacobian (spatial)", t_sj, "pin computeJointJacobians + get", T(pin_jac), err(e)
+            name, "Jacobian (spatial)", t_sj, "pin computeJointJacobians + get", t_pin, err(e)
         )
     else:
+        t_sj = T(lambda: sj.jacobian(chain, q, "spatial"))
         table.add(name, "Jacobian (spatial)", t_sj, "Pinocchio not installed", None)
 
     for frame, rf_name in FRAMES.items():
         body = None if frame == "spatial" else n - 1
         D = sj.jacobian_derivative(chain, q, 1, frame, body=body)
-        t_sj = T(
-            lambda frame=frame, body=body: sj.jacobian_derivative(chain, q, 1, frame, body=body)
-        )
+
+        def sj_hess(frame=frame, body=body):
+            return sj.jacobian_derivative(chain, q, 1, frame, body)  # positional: see README
+
         if pin is None:
+            t_sj = T(sj_hess)
             table.add(name, f"order 1 ({frame})", t_sj, "Pinocchio not installed", None)
             continue
         rf = getattr(pin, rf_name)
@@ -367,12 +384,13 @@ def bench_chain(name: str, chain: sj.Chain, q: np.ndarray, T: Timer, table: Tabl
         # column-major storage; H[:, i, j] = d J_i / dq_j, rows (v, w)
         H = np.asarray(pin_hess()).ravel().reshape((6, n, n), order="F")
         e = check(f"kinematic Hessian {frame}", swap(H), D)
+        t_sj, t_pin = T.many(sj_hess, pin_hess)
         table.add(
             name,
             f"order 1 ({frame}, body n-1)" if body is not None else "order 1 (spatial)",
             t_sj,
             f"pin KinematicHessians {rf_name}",
-            T(pin_hess),
+            t_pin,
             err(e),
         )
 
@@ -385,19 +403,22 @@ def bench_chain(name: str, chain: sj.Chain, q: np.ndarray, T: Timer, table: Tabl
         e = check("JAX POE Jacobian", np.asarray(jax.jit(screws)(qj)), J)
     for v in (2, 3, 4):
         dense_bytes = 6 * n ** (v + 1) * 8
-        t_c = T(lambda v=v: sj.screw_derivatives(chain, q, v, "spatial"))
+
+        def compact(v=v):
+            return sj.screw_derivatives(chain, q, v, "spatial")
+
         m = comb(n + v - 1, v + 1)
         if dense_bytes > sj.get_memory_limit() or (quick and dense_bytes > 50e6):
             table.add(
                 name,
                 f"order {v} (spatial), compact: {m} entries",
-                t_c,
+                T(compact),
                 f"dense tensor {dense_bytes / 1e9:.2g} GB: no dense peer",
                 None,
             )
             continue
         D = sj.jacobian_derivative(chain, q, v, "spatial")
-        t_sj = T(lambda v=v: sj.jacobian_derivative(chain, q, v, "spatial"))
+        t_c, t_sj = T.many(compact, lambda v=v: sj.jacobian_derivative(chain, q, v, "spatial"))
         table.add(name, f"order {v} (spatial), compact: {m} entries", t_c, "screwjet dense", t_sj)
         if jax is not None:
             t0 = time.perf_counter()
@@ -444,16 +465,19 @@ def bench_chain(name: str, chain: sj.Chain, q: np.ndarray, T: Timer, table: Tabl
     for label, call in (
         (
             "jacobian_derivative order 1",
-            lambda x, t: sj.jacobian_derivative(chain, x, 1, num_threads=t),
+            lambda x, t: sj.jacobian_derivative(chain, x, 1, "spatial", None, None, t),
         ),
         (
             "screw_derivatives order 2",
-            lambda x, t: sj.screw_derivatives(chain, x, 2, num_threads=t),
+            lambda x, t: sj.screw_derivatives(chain, x, 2, "spatial", None, t),
         ),
     ):
-        single = T(lambda call=call: call(q, 1))
-        one = T(lambda call=call: call(Q, 1)) / B
-        two = T(lambda call=call: call(Q, 2)) / B
+        single, one, two = T.many(
+            lambda call=call: call(q, 1),
+            lambda call=call: call(Q, 1),
+            lambda call=call: call(Q, 2),
+        )
+        one, two = one / B, two / B
         table.add(name, f"{label}, batch {B}, 1 thread, per config", one, "single call", single)
         table.add(name, f"{label}, batch {B}, 2 threads, per config", two, "batch, 1 thread", one)
 
@@ -527,7 +551,10 @@ def bench_rtb(T: Timer, table: Table, quick: bool):
 def bench_overhead(T: Timer, table: Table):
     chain = sj.Chain.from_dh([[0.0, 0.1, 0.2, 0.3]], convention="modified")
     q = np.array([0.4])
-    t_j = T(lambda: sj.jacobian(chain, q, "spatial"))
+
+    def jac():
+        return sj.jacobian(chain, q, "spatial")
+
     peer, t_p = "Pinocchio not installed", None
     if pin is not None:
         model, data, _ = pinocchio_model(chain)
@@ -536,11 +563,24 @@ def bench_overhead(T: Timer, table: Table):
             pin.computeJointJacobians(model, data, q)
             return pin.getJointJacobian(model, data, 1, pin.WORLD)
 
-        peer, t_p = "pin computeJointJacobians + get", T(pin_jac)
+        t_j, t_p = T.many(jac, pin_jac)
+        peer = "pin computeJointJacobians + get"
+    else:
+        t_j = T(jac)
     table.add("1 joint", "call overhead: jacobian", t_j, peer, t_p)
-    t_d = T(lambda: sj.screw_derivatives(chain, q, 1))
-    t_n = T(lambda: np.zeros((6, 1)))
+    t_d, t_kw, t_n = T.many(
+        lambda: sj.screw_derivatives(chain, q, 1),
+        lambda: sj.screw_derivatives(chain, q, 1, frame="spatial"),
+        lambda: np.zeros((6, 1)),
+    )
     table.add("1 joint", "call overhead: screw_derivatives(order=1)", t_d, "np.zeros((6, 1))", t_n)
+    table.add(
+        "1 joint",
+        "screw_derivatives(..., frame='spatial') (a keyword argument)",
+        t_kw,
+        "the same call, positional",
+        t_d,
+    )
 
 
 def machine() -> list[str]:

@@ -214,7 +214,7 @@ std::shared_ptr<const DenseLayout> DenseLayoutCache::get(Frame frame, int order,
   constexpr long double kMaxLayoutBytes = 16.0L * 1024 * 1024;
   constexpr std::size_t kMaxLayouts = 16;  // per chain: frames x orders x bodies in use
   const int n = dof_, active = body < 0 ? n : body + 1;
-  const long double bytes = DenseLayout::estimateBytes(frame, active, n, order);
+  const long double bytes = DenseLayout::estimateBytes(n, order);
   if (bytes > kMaxLayoutBytes || bytes > (long double)memoryLimit() / 8) return nullptr;
   const WorkspaceKey key{int(frame), order, body};
   std::lock_guard<std::mutex> lock(mutex_);

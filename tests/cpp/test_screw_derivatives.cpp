@@ -193,9 +193,11 @@ TYPED_TEST(ScrewDerivativesTyped, DenseTensorMatchesReference) {
     screwjet::writeDense(data.derivatives[std::size_t(v)], frame, data.active_joints, n, v,
                          buffer.data());
     EXPECT_EQ(buffer, dense);
-    // The precomputed DenseLayout scatter writes the same tensor (again over garbage).
+    // The precomputed DenseLayout gather writes the same tensor (again over garbage); its
+    // zeros are exactly the positions outside the pattern.
     const screwjet::DenseLayout layout(frame, data.active_joints, n, v);
-    EXPECT_EQ(layout.dense, frame == Frame::Hybrid && body < 0);
+    const auto zeros = std::count(layout.source.begin(), layout.source.end(), -1);
+    EXPECT_EQ(zeros == 0, frame == Frame::Hybrid && body < 0);
     std::fill(buffer.begin(), buffer.end(), -777.0);
     layout.write(data.derivatives[std::size_t(v)], buffer.data());
     EXPECT_EQ(buffer, dense) << "DenseLayout, body " << body;

@@ -50,77 +50,69 @@ void writeDense(const Eigen::MatrixBase<Derived>& block, Frame frame, int active
   });
 }
 
-/// \brief Where each column of a compact order-v block lands in the dense tensor: for column
-/// c, the offsets offsets[start[c]], ..., offsets[start[c + 1] - 1] within one component's
-/// slice of n^(v+1) scalars (one offset per distinct permutation of its multi-index). Built
-/// once per (frame, active, n, v), it turns the dense export into a zero fill and a flat
-/// scatter, instead of re-enumerating multisets and permutations on every call.
+/// \brief Where each position of the dense tensor (6, n, ..., n) takes its value from: for
+/// position p of one component's slice of n^(v+1) scalars, source[p] is the column of the
+/// compact order-v block that holds it, or -1 (structurally zero). Built once per (frame,
+/// active, n, v), it turns the dense export into one sequential pass per component (a gather
+/// from the compact block, which stays in cache), instead of re-enumerating multisets and
+/// permutations and scattering writes over the tensor on every call.
 struct DenseLayout {
   Frame frame = Frame::Spatial;
   int active = 0, n = 0, v = 0;
-  std::size_t slice = 0;               ///< n^(v+1), scalars per component
-  std::vector<std::int64_t> start;     ///< m + 1 entries
-  std::vector<std::uint32_t> offsets;  ///< every nonzero position of one component
-  bool dense = false;                  ///< every position is an entry (no zero fill needed)
+  std::int64_t columns = 0;          ///< m, columns of the compact block
+  std::vector<std::int32_t> source;  ///< n^(v+1) entries: a column, or -1 for a zero
 
-  /// Bytes the table of (frame, active, n, v) needs, without building it (saturating).
-  static long double estimateBytes(Frame frame, int active, int n, int v) {
-    const long double positions = (long double)denseScalarCount(n, v) / 6;  // an upper bound
-    return (long double)(internal::entryCount(active, v, frame) + 1) * sizeof(std::int64_t) +
-           positions * sizeof(std::uint32_t);
+  /// Bytes the table of (n, v) needs, without building it (saturating).
+  static long double estimateBytes(int n, int v) {
+    return (long double)denseScalarCount(n, v) / 6 * sizeof(std::int32_t);
   }
 
-  /// \throws std::invalid_argument if one slice has 2^32 scalars or more (use writeDense).
-  /// \note allocates.
+  /// \throws std::invalid_argument for an order outside 1..kMaxOrder, active outside 1..n,
+  /// or a slice of 2^31 scalars or more (use writeDense). \note allocates.
   DenseLayout(Frame frame_, int active_, int n_, int v_)
-      : frame(frame_), active(active_), n(n_), v(v_), slice(denseScalarCount(n_, v_) / 6) {
+      : frame(frame_), active(active_), n(n_), v(v_) {
     if (v < 1 || v > kMaxOrder || active < 1 || active > n) {
-      internal::fail("DenseLayout: expected 1 <= order <= ", kMaxOrder, " and 1 <= active <= n, got order ", v,
-                     ", active ", active, ", n ", n);
+      internal::fail("DenseLayout: expected 1 <= order <= ", kMaxOrder,
+                     " and 1 <= active <= n, got order ", v, ", active ", active, ", n ", n);
     }
-    if (slice > std::numeric_limits<std::uint32_t>::max()) {
+    const std::size_t slice = denseScalarCount(n, v) / 6;
+    if (slice > std::size_t(std::numeric_limits<std::int32_t>::max())) {
       internal::fail("DenseLayout: one component of the dense tensor has ", slice,
-                     " scalars, beyond 32-bit offsets");
+                     " scalars, beyond 32-bit positions");
     }
+    columns = internal::entryCount(active, v, frame);
+    source.assign(slice, -1);
     std::array<std::size_t, kMaxOrder + 1> stride{};  // stride[0]: i, [1..]: a
     stride[std::size_t(v)] = 1;
     for (int k = v - 1; k >= 0; --k) stride[std::size_t(k)] = stride[std::size_t(k) + 1] * std::size_t(n);
-    start.reserve(std::size_t(internal::entryCount(active, v, frame)) + 1);
-    start.push_back(0);
-    internal::forEachEntry(frame, active, v, [&](int i, const int* b, std::int64_t) {
+    internal::forEachEntry(frame, active, v, [&](int i, const int* b, std::int64_t c) {
       std::array<int, kMaxOrder> perm{};
       std::copy(b, b + v, perm.begin());
       do {
         std::size_t offset = std::size_t(i) * stride[0];
         for (int k = 0; k < v; ++k) offset += std::size_t(perm[std::size_t(k)]) * stride[std::size_t(k) + 1];
-        offsets.push_back(std::uint32_t(offset));
+        source[offset] = std::int32_t(c);
       } while (std::next_permutation(perm.begin(), perm.begin() + v));
-      start.push_back(std::int64_t(offsets.size()));
     });
-    dense = offsets.size() == slice;
   }
 
-  /// Writes the dense tensor (6 x slice scalars at out) of a compact block of this layout
+  /// Writes the dense tensor (6 n^(v+1) scalars at out) of a compact block of this layout
   /// (a row-major 6 x m block: Block6 or a map of one). \note no heap allocation.
   template <typename Derived, typename S>
   void write(const Eigen::DenseBase<Derived>& block, S* out) const {
     static_assert(bool(Derived::IsRowMajor), "DenseLayout::write expects a row-major 6 x m block");
-    const std::int64_t m = std::int64_t(start.size()) - 1;
-    SCREWJET_ASSERT(block.cols() == m && block.outerStride() == m);
-    const std::int64_t* first = start.data();
-    const std::uint32_t* at = offsets.data();
-    const bool one_each = std::int64_t(offsets.size()) == m;  // order 1: one position per entry
-    for (int comp = 0; comp < 6; ++comp) {
-      const S* src = block.derived().data() + comp * m;
-      S* dst = out + std::size_t(comp) * slice;
-      if (!dense) std::fill(dst, dst + slice, S(0));
-      if (one_each) {
-        for (std::int64_t c = 0; c < m; ++c) dst[at[c]] = src[c];
-        continue;
-      }
-      for (std::int64_t c = 0; c < m; ++c) {
-        const S value = src[c];
-        for (std::int64_t p = first[c], end = first[c + 1]; p < end; ++p) dst[at[p]] = value;
+    SCREWJET_ASSERT(block.cols() == columns && block.outerStride() == columns);
+    const std::size_t slice = source.size();
+    const std::int32_t* from = source.data();
+    const S* src = block.derived().data();
+    for (std::size_t p = 0; p < slice; ++p) {  // one pass: the table is read once
+      const std::int32_t c = from[p];
+      if (c < 0) {
+        for (int comp = 0; comp < 6; ++comp) out[std::size_t(comp) * slice + p] = S(0);
+      } else {
+        for (int comp = 0; comp < 6; ++comp) {
+          out[std::size_t(comp) * slice + p] = src[std::int64_t(comp) * columns + c];
+        }
       }
     }
   }
