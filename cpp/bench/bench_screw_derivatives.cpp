@@ -4,6 +4,8 @@
 //   ScrewDerivatives/<chain>/<frame>/order:<v>  computeScrewDerivatives(chain, data, q, v)
 //   TwistDerivatives/<chain>/<frame>/k:3        computeTwistDerivatives(chain, tdata, qs)
 //   JointScrews/<chain>/<frame>                 computeJointScrews(chain, data, q)
+//   FillBlock/<chain>/order:<v>                 setConstant on a spatial block of order v: the
+//                                               store-bandwidth floor of that block
 // Counters of ScrewDerivatives:
 //   entries       distinct entries of order v (the requested block)
 //   all_entries   distinct entries of orders 1..v, all computed (order v needs v - 1)
@@ -86,6 +88,23 @@ void bmJointScrews(benchmark::State& state, const Model* m, Frame frame) {
 
 }  // namespace
 
+// The memory-bandwidth floor of an order-v block: filling a block of the same size (no
+// arithmetic). Where ScrewDerivatives takes about as long, the kernel is bound by stores.
+void bmFillBlock(benchmark::State& state, const Model* m, int order) {
+  Data data(m->chain, order, Frame::Spatial);
+  Block6<double>& block = data.derivatives[std::size_t(order)];
+  double value = 0;
+  for (auto _ : state) {
+    block.setConstant(value);
+    value += 1;
+    benchmark::DoNotOptimize(block.data());
+    benchmark::ClobberMemory();
+  }
+  const double bytes = double(block.size()) * sizeof(double);
+  state.counters["MB"] = bytes * 1e-6;
+  state.counters["GBps"] = benchmark::Counter(bytes * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 int main(int argc, char** argv) {
   static const std::vector<Model> all = screwjet_bench::models();
   const Frame frames[] = {Frame::Spatial, Frame::Body, Frame::Hybrid};
@@ -108,6 +127,12 @@ int main(int argc, char** argv) {
     for (Frame f : frames) {
       benchmark::RegisterBenchmark(("JointScrews/" + m.name + "/" + name(f)).c_str(), bmJointScrews,
                                    &m, f);
+    }
+  }
+  for (const Model& m : all) {
+    for (int v = 3; v <= 4; ++v) {
+      benchmark::RegisterBenchmark(("FillBlock/" + m.name + "/order:" + std::to_string(v)).c_str(),
+                                   bmFillBlock, &m, v);
     }
   }
   benchmark::Initialize(&argc, argv);
