@@ -155,7 +155,7 @@ do not apply) and rotation_rank.)doc");
         Matrix6X<double> basis;
         {
           py::gil_scoped_release release;
-          basis = motionSpace(c.chain(), q, order, tol);
+          basis = motionSpace(c.chain(), q, order, tol, memoryLimit());
         }
         return matrixOut(basis);
       },
@@ -175,9 +175,10 @@ Returns
         std::optional<Vector3<double>> point;
         if (!point_obj.is_none()) point = vector3(point_obj, "point");
         SingularityEscape r;
+        const std::size_t limit = memoryLimit();
         {
           py::gil_scoped_release release;
-          r = singularityEscape(c.chain(), q, task, point, tol);
+          r = singularityEscape(c.chain(), q, task, point, tol, limit);
         }
         const Eigen::Index n = c.chain().dof();
         py::dict out;
@@ -186,7 +187,7 @@ Returns
         out["forms"] = stackOut(r.forms, n, n);
         out["sides"] = names(r.sides);
         out["kernel"] = matrixOut(r.kernel);
-        out["kernel_sides"] = names(r.kernel_sides);
+        out["full_sides"] = names(r.full_sides);
         out["notes"] = strings(r.notes);
         return out;
       },
@@ -195,8 +196,8 @@ Returns
 
 Returns
 -------
-dict with rank, directions (rows, c), forms (c, n, n), sides, kernel (n, n - rank),
-kernel_sides and notes.)doc");
+dict with rank, directions (rows, c), forms (c, n, n), sides (the forms on ker J),
+kernel (n, n - rank), full_sides (the forms over all x) and notes.)doc");
 
   m.def(
       "_check_loop",

@@ -351,8 +351,8 @@ def _singularity_escape(chain: Chain, q: typing.Any, task: str, point: typing.An
     
     Returns
     -------
-    dict with rank, directions (rows, c), forms (c, n, n), sides, kernel (n, n - rank),
-    kernel_sides and notes.
+    dict with rank, directions (rows, c), forms (c, n, n), sides (the forms on ker J),
+    kernel (n, n - rank), full_sides (the forms over all x) and notes.
     """
 def ad_matrix(X: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"]:
     """

@@ -4,9 +4,10 @@ At a configuration where the Jacobian (or a point's Jacobian) loses rank, the ti
 move along the complement of its image at first order. Along any joint motion
 q(t) = q + t x + (t^2 / 2) y + ..., the component of the tip's displacement along a
 direction u of that complement is (t^2 / 2) Q_u(x) + O(t^3), with the quadratic form
-Q_u(x) = u^T F_2(x) (pose) or u . D^2 p[x, x] (position): the sign pattern of Q_u tells
-whether the tip can leave the singular configuration towards +u, -u, both, or whether
-third order is needed (MATH.md §7.4).
+Q_u(x) = u^T F_2(x) (pose) or u . D^2 p[x, x] (position). Restricted to the joint motions
+x in ker J (the only ones that do not move the tip along image J at first order), the sign
+pattern of Q_u tells whether the tip can leave the singular configuration towards +u, -u,
+both, or whether third order is needed: the workspace-boundary test of MATH.md §7.4.
 
 The analysis runs in C++ (``screwjet::singularityEscape`` in
 ``cpp/include/screwjet/algorithm/singularity_escape.hpp``); this module validates the input and
@@ -42,19 +43,27 @@ class SingularityEscape:
     directions : (6, c) or (3, c) array
         Orthonormal basis of the complement of the image: the directions the tip cannot
         take at first order (c = 0 at a regular configuration). Ordered by the strength
-        of their second-order form (those with a zero form last); a one-sided direction is
-        flipped to point to the side that can be reached (its form is >= 0).
+        of their form on ker J (those with a zero form there last); a one-sided direction
+        is flipped to point to the side that can be reached (its form on ker J is >= 0).
     forms : (c, n, n) array
-        Symmetric matrices A with Q_u(x) = x^T A x for each direction (after the flip).
+        Symmetric matrices A with Q_u(x) = x^T A x over all joint displacements x, for each
+        direction (after the flip); the boundary test uses ``kernel.T @ A @ kernel``.
     sides : tuple of str
-        Per direction: 'two-sided' (indefinite form: both +u and -u reachable at second
-        order), 'one-sided' (semidefinite and nonzero: a boundary, only +u reachable),
-        'undetermined' (zero form: third order is needed).
+        Per direction, the form on ker J (the workspace-boundary test, MATH.md §7.4):
+        'two-sided' (indefinite: both +u and -u reachable at second order), 'one-sided'
+        (semidefinite and nonzero: a workspace boundary, only +u reachable),
+        'undetermined' (zero on ker J: third order is needed), 'unreachable' (ker J = {0}:
+        every joint motion moves the tip along image J at first order, so no nearby
+        configuration moves it along +-u alone; the tip moves on a manifold of dimension
+        ``rank``).
     kernel : (n, n - rank) array
         Orthonormal basis of ker J.
-    kernel_sides : tuple of str
-        The same classification for the forms restricted to ker J (MATH.md §7.4's
-        phrasing: joint motions that do not move the tip at first order).
+    full_sides : tuple of str
+        Secondary: the same classification of the form over **all** x (never
+        'unreachable'). Not a boundary test: x outside ker J also moves the tip along
+        image J, so the configurations it reaches are not on the line through the tip
+        along u. A nonzero pose form has a zero diagonal ([S_i, S_i] = 0), so it is
+        always 'two-sided' here.
     tol : float
     notes : tuple of str
     """
@@ -65,7 +74,7 @@ class SingularityEscape:
     forms: np.ndarray
     sides: tuple
     kernel: np.ndarray
-    kernel_sides: tuple
+    full_sides: tuple
     tol: float
     notes: tuple = ()
 
@@ -93,14 +102,15 @@ def singularity_escape(
     Returns
     -------
     SingularityEscape
-        ``rank``, ``directions`` (a basis of the complement of image J), ``forms``, ``sides``
-        and their restriction to ker J (``kernel``, ``kernel_sides``).
+        ``rank``, ``directions`` (a basis of the complement of image J), ``forms``, ``kernel``,
+        ``sides`` (the forms on ker J: the boundary test) and ``full_sides`` (over all x).
 
     Raises
     ------
     ValueError
         For an unknown task, a point with the pose task or of the wrong shape, a wrong q,
-        NaN/inf, or a bad tol.
+        NaN/inf, a bad tol, a Jacobian or Hessian that overflows to inf/NaN at q, or forms
+        and workspaces over ``screwjet.set_memory_limit``.
 
     Notes
     -----
@@ -114,17 +124,15 @@ def singularity_escape(
       u . D^2 p[x, x] with the point's Hessian D^2 p from ``fk_derivatives(chain, q, 2)``
       (d^2 f / dq_a dq_b = hat(S_a) hat(S_b) f, a <= b, MATH.md §5).
 
-    The form is taken over **all** joint displacements x, not only ker J as MATH.md §7.4
-    phrases it: x outside ker J also moves the tip at first order, but only within image J,
-    so the u-component is still second order and its sign is what decides whether the tip
-    can reach +u or -u. On ker J alone (``kernel_sides``) the form describes the motions
-    that leave the tip still at first order; it can be definite where the full form is
-    not. Consequence for the pose task: the diagonal of A is zero ([S_i, S_i] = 0), so a
-    nonzero pose form is always indefinite ('two-sided'); one-sided boundaries show up in
-    the position task (a stretched arm can only move its tip inward) and in
-    ``kernel_sides``. The basis of the complement is rotated by the right singular vectors
-    of the linear map u -> A_u, so directions whose form vanishes (which need third order)
-    come last, separate from the others.
+    The tip reaches a point p + s u (s small) without moving along image J only with x in
+    ker J, so ``sides`` classifies Q_u on ker J (MATH.md §7.4). Example: a planar 2R arm
+    with links 2 and 1 folded at q = (0, pi) has its tip on the inner workspace circle of
+    radius 1: 'one-sided', the direction pointing away from the centre; stretched, the tip
+    can move inward only. The form over all x (``full_sides``) is kept for reference: its
+    sign pattern mixes in motions along image J and says nothing about the boundary. The
+    basis of the complement is rotated by the right singular vectors of the linear map
+    u -> K^T A_u K (u -> A_u when ker J = {0}), so directions whose restricted form
+    vanishes (which need third order) come last, separate from the others.
     """
     chain = as_chain(chain)
     q = as_configuration(q, chain.dof)
@@ -149,7 +157,7 @@ def singularity_escape(
         forms=readonly(r["forms"]),
         sides=r["sides"],
         kernel=readonly(r["kernel"]),
-        kernel_sides=r["kernel_sides"],
+        full_sides=r["full_sides"],
         tol=tol,
         notes=r["notes"],
     )

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <screwjet/screwjet.hpp>
 #include <vector>
 
@@ -150,17 +151,26 @@ TEST(SingularityEscape, PoseTaskOnTheStretchedArm) {
   // Planar screws (z, (0, -x_i, 0)): the image is span{w_z, v_y}, rank 2.
   EXPECT_EQ(r.rank, 2);
   ASSERT_EQ(r.directions.cols(), 4);
-  const std::vector<EscapeSide> expected{EscapeSide::TwoSided, EscapeSide::Undetermined,
+  // ker J: sum q'_i = 0 and sum x_i q'_i = 0 with x = (0, 1, 2): the line (1, -2, 1), on which
+  // the v_x form is nonzero: one-sided (the boundary test, MATH.md §7.4); the out-of-plane
+  // directions have zero forms. Over all x the v_x form (zero diagonal) is indefinite.
+  const std::vector<EscapeSide> expected{EscapeSide::OneSided, EscapeSide::Undetermined,
                                          EscapeSide::Undetermined, EscapeSide::Undetermined};
   EXPECT_EQ(r.sides, expected);
+  EXPECT_EQ(r.full_sides[0], EscapeSide::TwoSided);
   VecX vx = VecX::Zero(6);
   vx(3) = 1;
   EXPECT_TRUE(sameLine(r.directions.col(0), vx));
-  // ker J: sum q'_i = 0 and sum x_i q'_i = 0 with x = (0, 1, 2): the line (1, -2, 1), on which
-  // the v_x form is nonzero (one-sided there).
   ASSERT_EQ(r.kernel.cols(), 1);
   EXPECT_TRUE(sameLine(r.kernel.col(0), Eigen::Vector3d(1, -2, 1)));
-  EXPECT_EQ(r.kernel_sides[0], EscapeSide::OneSided);
+  {
+    // The reachable side: V' = F_2(k) from the time recursion (MATH.md §6) along k in ker J.
+    screwjet::TimeData t1(chain, 1);
+    screwjet::RowMatrixX<double> qs = screwjet::RowMatrixX<double>::Zero(3, 3);
+    qs.row(1) = Eigen::RowVector3d(1, -2, 1);
+    screwjet::computeTwistDerivatives(chain, t1, qs);
+    EXPECT_GT(r.directions.col(0).dot(t1.twists.col(1)), 0.5);
+  }
   // The forms are the order-1 twist derivative V' = F_2(x) of the time recursion (MATH.md §6).
   screwjet::TimeData t(chain, 1);
   for (const Eigen::Vector3d& x : {Eigen::Vector3d(1, 0.5, -2), Eigen::Vector3d(0.2, -1, 0.4)}) {
@@ -185,8 +195,11 @@ TEST(SingularityEscape, WristSingularityAndRegularConfiguration) {
   k << 0, 0, 0, 1, 0, -1;
   EXPECT_TRUE(sameLine(r.kernel.col(0), k));
   EXPECT_LT((r.directions.transpose() * screwjet::jointScrews(chain, q)).norm(), 1e-12);
-  // Turning joint 5 with joint 4 or with joint 6 rotates about w_4 x w_5 one way or the other.
-  EXPECT_EQ(r.sides, std::vector<EscapeSide>{EscapeSide::TwoSided});
+  // On ker J (turning 4 and 6 against each other, S_4 = S_6) the form [S_4, S_6] vanishes:
+  // third order decides (a wrist singularity is no workspace boundary). Over all x, turning
+  // joint 5 with joint 4 or with joint 6 rotates about w_4 x w_5 one way or the other.
+  EXPECT_EQ(r.sides, std::vector<EscapeSide>{EscapeSide::Undetermined});
+  EXPECT_EQ(r.full_sides, std::vector<EscapeSide>{EscapeSide::TwoSided});
   q(4) = 0.7;
   const auto regular = screwjet::singularityEscape(chain, q);
   EXPECT_EQ(regular.rank, 6);
@@ -194,6 +207,88 @@ TEST(SingularityEscape, WristSingularityAndRegularConfiguration) {
   EXPECT_TRUE(regular.sides.empty());
   const auto position = screwjet::singularityEscape(chain, q, EscapeTask::Position);
   EXPECT_EQ(position.rank, 3);
+}
+
+// Links 2 and 1 along x, revolute about z: tip at (3, 0, 0) at q = 0.
+Chain planar2R() {
+  const V3 z(0, 0, 1);
+  Matrix4<double> home = Matrix4<double>::Identity();
+  home(0, 3) = 3.0;
+  return Chain::fromSpatial(columns({rev(z, V3(0, 0, 0)), rev(z, V3(2, 0, 0))}), home);
+}
+
+TEST(SingularityEscape, FoldedTwoLinkArmIsOnTheInnerBoundary) {
+  // Folded at q = (0, pi): the tip is at (1, 0, 0), on the inner workspace circle of radius
+  // 2 - 1 = 1. No nearby configuration gets inside it, so x is one-sided, pointing outward.
+  const Chain chain = planar2R();
+  const Eigen::Vector2d q(0.0, std::acos(-1.0));
+  const auto r = screwjet::singularityEscape(chain, q, EscapeTask::Position);
+  EXPECT_EQ(r.rank, 1);
+  ASSERT_EQ(r.directions.cols(), 2);
+  EXPECT_EQ(r.sides[0], EscapeSide::OneSided);
+  EXPECT_EQ(r.sides[1], EscapeSide::Undetermined);
+  EXPECT_LT((r.directions.col(0) - V3(1, 0, 0)).norm(), 1e-9);  // away from the centre
+  std::mt19937 gen(11);
+  std::normal_distribution<double> normal;
+  double largest = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector2d dq(0.05 * normal(gen), 0.05 * normal(gen));
+    const double radius = screwjet::forwardKinematics(chain, Eigen::Vector2d(q + dq)).block<3, 1>(0, 3).norm();
+    EXPECT_GE(radius, 1.0 - 1e-12);
+    largest = std::max(largest, radius);
+  }
+  EXPECT_GT(largest, 1.0 + 1e-4);  // the outer side is reached
+}
+
+TEST(SingularityEscape, InjectiveJacobianLeavesTheComplementUnreachable) {
+  // A bent 2R arm, pose task: rank 2, ker J = 0; the tip moves on a 2-dimensional manifold.
+  const auto r = screwjet::singularityEscape(planar2R(), Eigen::Vector2d(0.3, 0.7));
+  EXPECT_EQ(r.rank, 2);
+  EXPECT_EQ(r.kernel.cols(), 0);
+  EXPECT_EQ(r.sides, std::vector<EscapeSide>(4, EscapeSide::Unreachable));
+  EXPECT_EQ(r.full_sides.size(), 4u);
+}
+
+// Two prismatic joints along x and a revolute: finite q whose screws overflow.
+Chain prismaticPrismaticRevolute() {
+  return Chain::fromSpatial(columns({screwjet::prismaticScrew<double>(V3(1, 0, 0)),
+                                     screwjet::prismaticScrew<double>(V3(1, 0, 0)), rev(V3(0, 0, 1), V3::Zero())}),
+                            Matrix4<double>::Identity());
+}
+
+TEST(Mechanisms, OverflowingIntermediatesRaise) {
+  const Chain chain = prismaticPrismaticRevolute();
+  const Eigen::Vector3d q(1.5e308, 1.5e308, 0.0);
+  EXPECT_THROW(screwjet::motionSpace(chain, q, 1), std::invalid_argument);
+  EXPECT_THROW(screwjet::singularityEscape(chain, q), std::invalid_argument);
+  EXPECT_THROW(screwjet::singularityEscape(chain, q, EscapeTask::Position), std::invalid_argument);
+  const V3 far(1.7e308, -1.7e308, 1.7e308);
+  EXPECT_THROW(screwjet::singularityEscape(planar3R(), Eigen::Vector3d(0.1, 0.2, 0.3), EscapeTask::Position,
+                                           std::optional<V3>(far)),
+               std::invalid_argument);
+  try {
+    screwjet::motionSpace(chain, q, 1);
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("overflowed"), std::string::npos) << e.what();
+  }
+  // The helpers refuse non-finite input instead of returning unset SVD factors.
+  MatX bad = MatX::Ones(3, 3);
+  bad(1, 1) = INFINITY;
+  EXPECT_THROW(screwjet::internal::svdSplit<double>(bad, 1e-9), std::invalid_argument);
+  EXPECT_THROW(screwjet::internal::pseudoInverse<double>(bad, 1e-9), std::invalid_argument);
+  EXPECT_THROW(screwjet::internal::leastSquares<double>(bad, VecX::Ones(3)), std::invalid_argument);
+  Matrix6X<double> screws = Matrix6X<double>::Ones(6, 2);
+  screws(0, 0) = NAN;
+  EXPECT_THROW(screwjet::internal::rangeBasis<double>(screws, 1e-9), std::invalid_argument);
+}
+
+TEST(Mechanisms, MemoryLimitIsHonoured) {
+  const Chain chain = planar3R();
+  const Eigen::Vector3d q = Eigen::Vector3d::Zero();
+  EXPECT_THROW(screwjet::motionSpace(chain, q, 3, 1e-9, std::size_t(64)), std::invalid_argument);
+  EXPECT_THROW(screwjet::singularityEscape(chain, q, EscapeTask::Pose, std::optional<V3>(), 1e-9, std::size_t(64)), std::invalid_argument);
+  EXPECT_THROW(screwjet::singularityEscape(chain, q, EscapeTask::Position, std::optional<V3>(), 1e-9, std::size_t(1000)),
+               std::invalid_argument);
 }
 
 TEST(SingularityEscape, RejectsBadInput) {

@@ -389,7 +389,10 @@ def test_motion_space_and_singularity_escape(data, c):
     assert U.shape == (rows, rows - esc.rank)
     np.testing.assert_allclose(U.T @ U, np.eye(U.shape[1]), atol=1e-8)
     assert len(esc.sides) == U.shape[1]
-    assert set(esc.sides) <= {"two-sided", "one-sided", "undetermined"}
+    assert set(esc.sides) <= {"two-sided", "one-sided", "undetermined", "unreachable"}
+    assert set(esc.full_sides) <= {"two-sided", "one-sided", "undetermined"}
+    # 'unreachable' exactly when ker J = {0} leaves the restricted form vacuous
+    assert all((side == "unreachable") == (esc.kernel.shape[1] == 0) for side in esc.sides)
 
 
 @fuzz(60)

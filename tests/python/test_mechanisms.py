@@ -511,6 +511,13 @@ def arm_6r() -> sj.Chain:
     return sj.Chain.from_spatial(Y, home)
 
 
+def planar_2r():
+    """Links 2 and 1 along x, revolute about z; tip at (3, 0, 0) at q = 0."""
+    home = np.eye(4)
+    home[0, 3] = 3.0
+    return sj.Chain.from_spatial(np.column_stack([rev(Z, [0, 0, 0]), rev(Z, [2, 0, 0])]), home)
+
+
 class TestSingularityEscape:
     def test_stretched_planar_arm_moves_inward_only(self, rng):
         chain = planar_3r()
@@ -551,13 +558,18 @@ class TestSingularityEscape:
         # planar screws (z, (0, -x_i, 0)): image span{w_z, v_y}, rank 2
         assert r.rank == 2
         assert r.directions.shape == (6, 4)
-        # in-plane missing direction v_x: [S_j, S_i] = (0, p_i - p_j), zero diagonal, so the
-        # form is indefinite; the out-of-plane directions need third order (planar chain)
-        assert r.sides == ("two-sided", "undetermined", "undetermined", "undetermined")
+        # in-plane missing direction v_x: on ker J = (1, -2, 1) the form is nonzero, so it is
+        # one-sided (the boundary test, MATH.md §7.4); over all x its diagonal is zero
+        # ([S_i, S_i] = 0), so the full form is indefinite; the out-of-plane directions
+        # need third order (planar chain)
+        assert r.sides == ("one-sided", "undetermined", "undetermined", "undetermined")
+        assert r.full_sides[0] == "two-sided"
         assert same_line(r.directions[:, 0], [0, 0, 0, 1, 0, 0])
-        # on ker J = (1, -2, 1) the form is -2 != 0: one-sided (MATH.md §7.4's phrasing)
         assert same_line(r.kernel, [1, -2, 1])
-        assert r.kernel_sides[0] == "one-sided"
+        # the direction points to the reachable side: V' = F_2(k) along k in ker J
+        k = np.array([1.0, -2.0, 1.0])
+        V1 = sj.twist_derivatives(chain, np.vstack([np.zeros(3), k, np.zeros(3)]))[1]
+        assert r.directions[:, 0] @ V1 > 0.5
         for _ in range(3):
             x = rng.standard_normal(3)
             V1 = sj.twist_derivatives(chain, np.vstack([np.zeros(3), x, np.zeros(3)]))[1]
@@ -576,8 +588,60 @@ class TestSingularityEscape:
         assert r.directions.shape == (6, 1)
         assert same_line(r.kernel, [0, 0, 0, 1, 0, -1])
         np.testing.assert_allclose(r.directions.T @ sj.jacobian(chain, q), 0, atol=1e-12)
-        # turning joint 5 with 4 or with 6 rotates about w_4 x w_5 one way or the other
-        assert r.sides == ("two-sided",)
+        # on ker J (4 and 6 turned against each other, S_4 = S_6) the form vanishes: third
+        # order decides (a wrist singularity is no workspace boundary); over all x, turning
+        # joint 5 with 4 or with 6 rotates about w_4 x w_5 one way or the other
+        assert r.sides == ("undetermined",)
+        assert r.full_sides == ("two-sided",)
+
+    def test_folded_two_link_arm_is_on_the_inner_boundary(self, rng):
+        # links 2 and 1 folded at q = (0, pi): the tip (1, 0, 0) is on the inner workspace
+        # circle of radius 2 - 1 = 1; no nearby configuration gets inside it
+        chain = planar_2r()
+        q = np.array([0.0, np.pi])
+        r = singularity.singularity_escape(chain, q, task="position")
+        assert r.rank == 1
+        assert r.sides == ("one-sided", "undetermined")
+        np.testing.assert_allclose(r.directions[:, 0], [1, 0, 0], atol=1e-9)  # outward
+        radii = [
+            np.linalg.norm(sj.fk(chain, q + dq)[:3, 3])
+            for dq in 0.05 * rng.standard_normal((200, 2))
+        ]
+        assert min(radii) >= 1.0 - 1e-12
+        assert max(radii) > 1.0 + 1e-4  # the outer side is reached
+
+    def test_injective_jacobian_leaves_the_complement_unreachable(self):
+        r = singularity.singularity_escape(planar_2r(), [0.3, 0.7])
+        assert (r.rank, r.kernel.shape) == (2, (2, 0))
+        assert r.sides == ("unreachable",) * 4
+        assert any("unreachable" in note for note in r.notes)
+
+    def test_overflowing_intermediates_raise(self):
+        chain = sj.Chain.from_spatial(
+            np.column_stack([[0, 0, 0, 1, 0, 0], [0, 0, 0, 1, 0, 0], rev(Z, [0, 0, 0])]), np.eye(4)
+        )
+        q = [1.5e308, 1.5e308, 0.0]
+        for _ in range(2):
+            with pytest.raises(ValueError, match="overflowed"):
+                sj.motion_space(chain, q, order=1)
+            with pytest.raises(ValueError, match="overflowed"):
+                singularity.singularity_escape(chain, q)
+            with pytest.raises(ValueError, match="overflowed"):
+                singularity.singularity_escape(chain, q, task="position")
+        far = [1.7e308, -1.7e308, 1.7e308]
+        with pytest.raises(ValueError, match="overflowed"):
+            singularity.singularity_escape(planar_3r(), [0.1, 0.2, 0.3], "position", point=far)
+
+    def test_memory_limit_is_honoured(self):
+        old = sj.get_memory_limit()
+        try:
+            sj.set_memory_limit(64)
+            with pytest.raises(ValueError, match="memory limit"):
+                singularity.singularity_escape(planar_3r(), np.zeros(3))
+            with pytest.raises(ValueError, match="limit"):
+                sj.motion_space(planar_3r(), np.zeros(3), order=3)
+        finally:
+            sj.set_memory_limit(old)
 
     def test_bad_input(self):
         chain = planar_3r()

@@ -94,6 +94,7 @@ class LoopContext {
   LoopContext(const ChainTpl<S>& chain, const Vec& q, int order, S tol)
       : chain_(chain), q_(q), n_(chain.dof()), tol_(tol), time_(chain, std::max(order - 1, 0)) {
     J_ = jointScrews(chain, q, Frame::Spatial);
+    if (!J_.allFinite()) fail("the loop's spatial Jacobian at q overflowed to inf/NaN (expected finite joint screws)");
     const SvdSplit<S> parts = svdSplit<S>(Matrix(J_), tol);
     rank_ = parts.rank;
     U_ = parts.complement;

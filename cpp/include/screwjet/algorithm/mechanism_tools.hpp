@@ -66,7 +66,9 @@ SvdSplit<S> svdSplit(const DenseMatrix<S>& M, S tol) {
     out.singular_values.resize(0);
     return out;
   }
+  if (!M.allFinite()) fail("svd: expected a finite matrix, got inf/NaN entries (an intermediate value overflowed)");
   const Eigen::JacobiSVD<DenseMatrix<S>> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  if (svd.info() != Eigen::Success) fail("svd: did not converge (expected a finite, well-scaled matrix)");
   const auto& s = svd.singularValues();
   int r = 0;
   if (s(0) > S(0)) {
@@ -88,7 +90,11 @@ template <typename S>
 Eigen::Matrix<S, Eigen::Dynamic, 1> leastSquares(const DenseMatrix<S>& A,
                                                  const Eigen::Matrix<S, Eigen::Dynamic, 1>& b) {
   if (A.rows() == 0 || A.cols() == 0) return Eigen::Matrix<S, Eigen::Dynamic, 1>::Zero(A.cols());
+  if (!A.allFinite() || !b.allFinite()) {
+    fail("least squares: expected finite A and b, got inf/NaN entries (an intermediate value overflowed)");
+  }
   Eigen::JacobiSVD<DenseMatrix<S>> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  if (svd.info() != Eigen::Success) fail("least squares: the SVD did not converge");
   svd.setThreshold(std::numeric_limits<S>::epsilon() * S(std::max(A.rows(), A.cols())));
   return svd.solve(b);
 }
@@ -98,7 +104,9 @@ template <typename S>
 DenseMatrix<S> pseudoInverse(const DenseMatrix<S>& M, S tol) {
   DenseMatrix<S> out = DenseMatrix<S>::Zero(M.cols(), M.rows());
   if (M.size() == 0) return out;
+  if (!M.allFinite()) fail("pseudo-inverse: expected a finite matrix, got inf/NaN entries (an intermediate value overflowed)");
   const Eigen::JacobiSVD<DenseMatrix<S>> svd(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  if (svd.info() != Eigen::Success) fail("pseudo-inverse: the SVD did not converge");
   const auto& s = svd.singularValues();
   for (Eigen::Index k = 0; k < s.size(); ++k) {
     if (s(k) > tol * s(0) && s(k) > S(0)) {

@@ -62,7 +62,9 @@ template <typename S>
 Matrix6X<S> rangeBasis(const Matrix6X<S>& M, S tol, S scale = S(-1)) {
   if (M.cols() == 0) return Matrix6X<S>(6, 0);
   using MatrixX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  if (!M.allFinite()) fail("screws: expected finite values, got inf/NaN (an intermediate value overflowed)");
   const Eigen::JacobiSVD<MatrixX> svd(MatrixX(M), Eigen::ComputeThinU);
+  if (svd.info() != Eigen::Success) fail("screws: the SVD of the span did not converge");
   const auto& s = svd.singularValues();
   const S ref = scale < S(0) ? s(0) : scale;
   if (!(ref > S(0)) || s(0) == S(0)) return Matrix6X<S>(6, 0);
@@ -125,6 +127,7 @@ LieClosureTpl<S> lieClosure(const Matrix6X<S>& screws, S tol = S(1e-9)) {
   if (d == 0) return out;
   using MatrixX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
   const Eigen::JacobiSVD<MatrixX> svd(MatrixX(B.topRows(3)), Eigen::ComputeFullV);
+  if (svd.info() != Eigen::Success) internal::fail("lie closure: the SVD of the angular parts did not converge");
   int rw = 0;
   while (rw < svd.singularValues().size() && svd.singularValues()(rw) > tol) ++rw;
   out.rotation_rank = rw;
@@ -141,6 +144,7 @@ LieClosureTpl<S> lieClosure(const Matrix6X<S>& screws, S tol = S(1e-9)) {
   Eigen::Matrix<S, 3, Eigen::Dynamic> Tv(3, 0);
   if (T.cols() > 0) {
     const Eigen::JacobiSVD<MatrixX> tsvd(MatrixX(T.bottomRows(3)), Eigen::ComputeThinU);
+    if (tsvd.info() != Eigen::Success) internal::fail("lie closure: the SVD of the translations did not converge");
     const auto& st = tsvd.singularValues();
     int rt = 0;
     if (st(0) > S(0)) {
@@ -222,15 +226,19 @@ LieClosureTpl<S> lieClosure(const Matrix6X<S>& screws, S tol = S(1e-9)) {
 /// earlier joints on the left.
 /// \param[in] order  0..kMaxOrder: S_i(q) and every d^v S_i / dq_b1..dq_bv with v <= order.
 /// \param[in] tol    relative: singular values above tol * s_max count.
-/// \throws std::invalid_argument for a wrong q, order or tol. \note allocates.
+/// \param[in] memory_limit  refuse (std::invalid_argument) a derivative workspace over this
+///                          many bytes.
+/// \throws std::invalid_argument for a wrong q, order or tol, screws that overflow to inf/NaN
+///         at q, or a workspace over memory_limit. \note allocates.
 template <typename S, typename Derived>
 Matrix6X<S> motionSpace(const ChainTpl<S>& chain,
                         const Eigen::MatrixBase<Derived>& q,
                         int order,
-                        S tol = S(1e-9)) {
+                        S tol = S(1e-9),
+                        std::size_t memory_limit = kDefaultMemoryLimit) {
   if (order < 0 || order > kMaxOrder) internal::fail("order: expected an int in 0..", kMaxOrder, ", got ", order);
   internal::checkTolerance(tol);
-  DataTpl<S> data(chain, order, Frame::Spatial);
+  DataTpl<S> data(chain, order, Frame::Spatial, -1, memory_limit);
   if (order == 0) {
     computeJointScrews(chain, data, q);
   } else {
@@ -244,6 +252,10 @@ Matrix6X<S> motionSpace(const ChainTpl<S>& chain,
     const auto& block = data.derivatives[std::size_t(v)];
     all.middleCols(c, block.cols()) = block;
     c += block.cols();
+  }
+  if (!all.allFinite()) {
+    internal::fail("motion space: the joint screws or their derivatives at q overflowed to inf/NaN "
+                   "(expected finite values; |q| or the screws are too large)");
   }
   return internal::rangeBasis<S>(all, tol);
 }

@@ -49,7 +49,7 @@ class LoopTpl {
       const Scalar pos_err = H.template topRightCorner<3, 1>().cwiseAbs().maxCoeff();
       const Scalar row_err =
           (H.template bottomRows<1>() - Eigen::Matrix<Scalar, 1, 4>(0, 0, 0, 1)).cwiseAbs().maxCoeff();
-      if (rot_err > tol || pos_err > tol * size || row_err > tol) {
+      if (!(rot_err <= tol) || !(pos_err <= tol * size) || !(row_err <= tol)) {
         internal::fail("the screws do not close the loop: a loop needs the last body's pose home = I at "
                        "q = 0, got rotation error ",
                        internal::shortNumber(rot_err), " and translation [", H(0, 3), ", ", H(1, 3),
@@ -76,7 +76,7 @@ class LoopTpl {
     const Matrix4<Scalar> T = forwardKinematics(chain_, q);
     const Scalar rot_err = (T.template topLeftCorner<3, 3>() - Matrix3<Scalar>::Identity()).cwiseAbs().maxCoeff();
     const Scalar pos_err = T.template topRightCorner<3, 1>().cwiseAbs().maxCoeff();
-    if (rot_err > closure_tol || pos_err > closure_tol * size_) {
+    if (!(rot_err <= closure_tol) || !(pos_err <= closure_tol * size_)) {  // NaN fails
       internal::fail("q does not close the loop: expected fk(q) = I (a closed configuration), got "
                      "rotation error ",
                      internal::shortNumber(rot_err), " and translation error ", internal::shortNumber(pos_err),
