@@ -107,6 +107,7 @@ py::dict mobilityOut(const LocalMobility& r) {
   out["dof"] = r.dof;
   out["kind"] = mobilityKindName(r.kind);
   out["branches"] = branches;
+  out["rulings"] = matrixOut(r.rulings);
   out["kernel"] = matrixOut(r.kernel);
   out["cokernel"] = matrixOut(r.cokernel);
   out["conditions"] = conditions;
@@ -214,9 +215,10 @@ kernel (n, n - rank), full_sides (the forms over all x) and notes.)doc");
         const Loop loop = makeLoop(screws_obj, py::none(), closure_tol);
         const Eigen::VectorXd q = configuration(loop.numJoints(), q_obj);
         LocalMobility r;
+        const std::size_t limit = memoryLimit();
         {
           py::gil_scoped_release release;
-          r = localMobility(loop, q, order, tol, closure_tol);
+          r = localMobility(loop, q, order, tol, closure_tol, limit);
         }
         return mobilityOut(r);
       },
@@ -225,7 +227,7 @@ kernel (n, n - rank), full_sides (the forms over all x) and notes.)doc");
 
 Returns
 -------
-dict with first_order_dof, dof, kind, branches (list of (n, d) arrays), kernel, cokernel,
+dict with first_order_dof, dof, kind, branches (list of (n, d) arrays), rulings (n, r), kernel, cokernel,
 conditions (tuples (order, directions, residual, satisfied, forms or None)), order, tol and
 notes.)doc");
 

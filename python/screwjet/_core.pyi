@@ -328,7 +328,7 @@ def _local_mobility(screws: typing.Any, q: typing.Any, order: typing.SupportsInt
     
     Returns
     -------
-    dict with first_order_dof, dof, kind, branches (list of (n, d) arrays), kernel, cokernel,
+    dict with first_order_dof, dof, kind, branches (list of (n, d) arrays), rulings (n, r), kernel, cokernel,
     conditions (tuples (order, directions, residual, satisfied, forms or None)), order, tol and
     notes.
     """

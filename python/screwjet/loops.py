@@ -55,6 +55,32 @@ class Loop:
     chain: Chain
     screws: np.ndarray
 
+    def __post_init__(self) -> None:
+        # A Loop built directly must be what from_spatial builds: valid screws, and the chain
+        # through them with home = I (local_mobility uses the screws; the chain must agree).
+        Y = as_screws(self.screws)
+        _core._check_loop(Y, None, DEFAULT_CLOSURE_TOL)
+        if not isinstance(self.chain, Chain):
+            raise ValueError(
+                f"chain: expected a screwjet Chain, got {type(self.chain).__name__}"
+                " (build loops with Loop.from_spatial)"
+            )
+        if self.chain.dof != Y.shape[1]:
+            raise ValueError(
+                f"chain: expected {Y.shape[1]} joints (one per screw), got {self.chain.dof}"
+            )
+        zero = np.zeros(Y.shape[1])
+        scale = max(1.0, float(np.max(np.abs(Y[3:]))))
+        screws_ok = np.allclose(_core.jacobian(self.chain, zero), Y, rtol=0, atol=1e-12 * scale)
+        home_ok = np.allclose(_core.fk(self.chain, zero), np.eye(4), rtol=0, atol=1e-12 * scale)
+        if not (screws_ok and home_ok):
+            raise ValueError(
+                "chain: expected the chain of the loop's screws with home = I "
+                "(Chain.from_spatial(screws, I)), got one whose joint screws or home pose at "
+                "q = 0 differ (build loops with Loop.from_spatial)"
+            )
+        object.__setattr__(self, "screws", readonly(Y))
+
     @property
     def n(self) -> int:
         """Number of joints."""
@@ -143,10 +169,16 @@ class LocalMobility:
     kind : str
         'regular' (one branch, all of ker J, or a rigid structure with ker J = 0),
         'bifurcation' (two or more branches), 'shaky' (dof < first_order_dof, at most one
-        branch; includes infinitesimally mobile but rigid structures, dof 0).
-    branches : list of (n, d) arrays
+        branch; includes infinitesimally mobile but rigid structures, dof 0), 'cone' (the
+        local configuration space is a curved cone: a singular point that is not a union
+        of smooth branches, e.g. a single indefinite order-2 form of rank >= 3 on ker J;
+        ``dof`` is the cone's dimension, ``branches`` is empty, sampled lines in ``rulings``).
+    branches : tuple of (n, d) arrays
         Orthonormal bases of the tangent spaces of the motion branches through q (the
         directions q' that satisfy every compatibility condition up to ``order``).
+    rulings : (n, r) array
+        Kind 'cone' only: unit tangent lines sampled on the cone that pass every order
+        checked (r = 0 otherwise).
     kernel : (n, first_order_dof) array
         Orthonormal basis K of ker J.
     cokernel : (6, 6 - rank J) array
@@ -162,7 +194,8 @@ class LocalMobility:
     first_order_dof: int
     dof: int
     kind: str
-    branches: list
+    branches: tuple
+    rulings: np.ndarray
     kernel: np.ndarray
     cokernel: np.ndarray
     conditions: tuple
@@ -216,7 +249,8 @@ def local_mobility(
     ------
     ValueError
         If loop is not a Loop, q has the wrong shape or NaN/inf, q does not close the loop,
-        or order/tol are out of range.
+        order/tol are out of range, the Jacobian overflows to inf/NaN, the forms exceed
+        ``screwjet.set_memory_limit``, or a search over more than 8 dimensions is needed.
 
     Notes
     -----
@@ -238,8 +272,14 @@ def local_mobility(
        are solved for jointly (the conditions are polynomial in them) by nonlinear least
        squares (Levenberg-Marquardt) before a failure is declared. A subspace candidate that fails is searched
        for directions that pass (least squares on its unit sphere, then merging).
+       A single independent nonzero form B (d1 >= 3) is solved exactly by its eigenvalues:
+       definite: rigid at order 2; semidefinite: its kernel; indefinite of rank 2: two
+       hyperplanes; indefinite of rank >= 3: an irreducible curved cone of dimension
+       d1 - 1 (kind 'cone'), whose sampled rulings are checked at the higher orders. Two or
+       more independent forms need the sphere search, whose cost grows like d1^5: refused
+       (ValueError) for d1 > 8, as is the search of a failing candidate of dimension > 8.
     3. Kind: regular (a single branch, all of ker J), bifurcation (two or more branches),
-       shaky (dof < first_order_dof, at most one branch).
+       shaky (dof < first_order_dof, at most one branch), cone (a curved cone).
 
     Limits: a branch passing every order up to ``order`` is reported as mobile, a
     necessary condition (a loop rigid at order ``order + 1`` or beyond is reported mobile:
@@ -271,7 +311,8 @@ def local_mobility(
         first_order_dof=r["first_order_dof"],
         dof=r["dof"],
         kind=r["kind"],
-        branches=[readonly(E) for E in r["branches"]],
+        branches=tuple(readonly(E) for E in r["branches"]),
+        rulings=readonly(r["rulings"]),
         kernel=readonly(r["kernel"]),
         cokernel=readonly(r["cokernel"]),
         conditions=conditions,

@@ -479,15 +479,41 @@ TEST(LocalMobility, FlatTriangleIsShakyAndAProperOneIsRigid) {
 }
 
 TEST(LocalMobility, FoldedFiveBarIsACurvedCone) {
-  // Collinear but not stretched (links 2, 1, 2, 1.5, ground 1.5): a five-bar keeps its two
-  // degrees of freedom, and the order-2 cone in the 3-dimensional ker J is a quadric cone.
+  // Collinear but not stretched: signed edges w = (2, -1, 2, -1.5, -1.5) along x, sum 0. With
+  // edge angles phi (phi_i = q_0 + ... + q_i, ground phi_4 = 0) closure needs
+  // sum w_i phi_i = 0 at first order and sum w_i phi_i^2 = 0 at second: diag(w) on the
+  // hyperplane w^T phi = 0 modulo rotations has signature (1, 2), rank 3: an irreducible
+  // quadric cone of dimension 2 in the 3-dimensional ker J, not a union of branches.
   const auto m = screwjet::localMobility(planarLoop({{0, 0}, {2, 0}, {1, 0}, {3, 0}, {1.5, 0}}), VecX::Zero(5).eval());
   EXPECT_EQ(m.first_order_dof, 3);
   EXPECT_EQ(m.dof, 2);
-  EXPECT_EQ(m.kind, MobilityKind::Bifurcation);
+  EXPECT_EQ(m.kind, MobilityKind::Cone);
+  EXPECT_TRUE(m.branches.empty());
+  ASSERT_GE(m.rulings.cols(), 3);
+  const Eigen::Vector4d w(2, -1, 2, -1.5);
+  for (Eigen::Index r = 0; r < m.rulings.cols(); ++r) {
+    Eigen::Vector4d phi;
+    double acc = 0;
+    for (int i = 0; i < 4; ++i) phi(i) = (acc += m.rulings(i, r));
+    EXPECT_NEAR(w.dot(phi), 0.0, 1e-9);
+    EXPECT_NEAR(w.dot(phi.cwiseProduct(phi)), 0.0, 1e-7);
+  }
   bool noted = false;
   for (const auto& note : m.notes) noted = noted || note.find("curved cone of dimension 2") != std::string::npos;
   EXPECT_TRUE(noted);
+}
+
+TEST(LocalMobility, LongFlatPolygonIsSolvedExactly) {
+  // A flat 14-gon: ker J has dimension 12 and the single in-plane form has the signature of
+  // its signed edges, so the exact eigenvalue path answers at once (the sphere search would
+  // take seconds and is refused above kMaxMobilitySearchDim).
+  Points pts;
+  for (int i = 0; i < 7; ++i) pts.push_back({double(i), 0});
+  for (int i = 0; i < 7; ++i) pts.push_back({6.5 - double(i), 0});
+  const auto m = screwjet::localMobility(planarLoop(pts), VecX::Zero(14).eval(), 2);
+  EXPECT_EQ(m.first_order_dof, 12);
+  EXPECT_EQ(m.kind, MobilityKind::Cone);
+  EXPECT_EQ(m.dof, 11);
 }
 
 TEST(LocalMobility, QuadricConeOfTwoPlanes) {

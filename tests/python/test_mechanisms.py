@@ -337,11 +337,11 @@ class TestPlanarLoops:
         # sides 1, 1, 2: the triangle inequality is tight, so it is rigid; the middle joint
         # can move normal to the line at first order
         m = loops.local_mobility(planar_loop([(0, 0), (1, 0), (2, 0)]), np.zeros(3))
-        assert (m.kind, m.first_order_dof, m.dof, m.branches) == ("shaky", 1, 0, [])
+        assert (m.kind, m.first_order_dof, m.dof, m.branches) == ("shaky", 1, 0, ())
 
     def test_proper_triangle_is_a_rigid_structure(self):
         m = loops.local_mobility(planar_loop([(0, 0), (1, 0), (0.3, 0.8)]), np.zeros(3))
-        assert (m.kind, m.first_order_dof, m.dof, m.branches) == ("regular", 0, 0, [])
+        assert (m.kind, m.first_order_dof, m.dof, m.branches) == ("regular", 0, 0, ())
 
     def test_stretched_pentagon_is_shaky(self):
         # ground 4 = 1 + 1 + 1 + 1: fully stretched, rigid; ker J has dimension 3
@@ -350,9 +350,66 @@ class TestPlanarLoops:
 
     def test_folded_five_bar_cone(self):
         # collinear but not stretched: the order-2 cone in the 3-dim ker J is a quadric cone
+        # signed edges w = (2, -1, 2, -1.5, -1.5) along x; with edge angles phi (phi_i =
+        # q_0 + ... + q_i, the ground edge fixed) closure needs sum w_i phi_i = 0 at first
+        # order and sum w_i phi_i^2 = 0 at second: diag(w) on w^T phi = 0 modulo rotations
+        # has signature (1, 2), an irreducible quadric cone of dimension 2, not branches
         m = loops.local_mobility(planar_loop([(x, 0) for x in (0, 2, 1, 3, 1.5)]), np.zeros(5))
-        assert (m.first_order_dof, m.dof, m.kind) == (3, 2, "bifurcation")
+        assert (m.first_order_dof, m.dof, m.kind, m.branches) == (3, 2, "cone", ())
         assert any("curved cone of dimension 2" in note for note in m.notes)
+        assert m.rulings.shape[0] == 5 and m.rulings.shape[1] >= 3
+        w = np.array([2, -1, 2, -1.5])
+        phi = np.cumsum(m.rulings, axis=0)[:4]
+        np.testing.assert_allclose(w @ phi, 0, atol=1e-9)
+        np.testing.assert_allclose(w @ phi**2, 0, atol=1e-7)
+
+    def test_long_flat_polygon_is_solved_exactly(self):
+        # a flat 14-gon: ker J of dimension 12, one in-plane form with the signature of the
+        # signed edges (6, 6): a cone of dimension 11, found from the eigenvalues at once
+        pts = [(x, 0) for x in range(7)] + [(6.5 - x, 0) for x in range(7)]
+        m = loops.local_mobility(planar_loop(pts), np.zeros(14))
+        assert (m.first_order_dof, m.dof, m.kind) == (12, 11, "cone")
+
+    def test_large_searches_are_refused(self):
+        # revolutes alternately about z and about y through points of the x axis: image J =
+        # span{w_y, w_z, v_y, v_z}, ker J of dimension 13 - 4 = 9, and two independent
+        # order-2 forms (v_x from pairs of parallel axes, w_x = z x y from the interleaved
+        # z-y pairs): the sphere search is refused
+        Y = np.column_stack(
+            [rev(Z if k % 2 == 0 else [0, 1, 0], [0.7 * k, 0, 0]) for k in range(13)]
+        )
+        with pytest.raises(ValueError, match=r"expected dim ker J <= 8, got 9"):
+            loops.local_mobility(loops.Loop.from_spatial(Y), np.zeros(13))
+
+    def test_direct_loop_construction_is_validated(self):
+        good = loops.Loop.from_spatial(np.column_stack([rev(Z, [x, 0, 0]) for x in (0, 1, 2)]))
+        other = sj.Chain.from_spatial(
+            np.column_stack([rev(Z, [x, 0, 0]) for x in (0, 1, 3)]), np.eye(4)
+        )
+        with pytest.raises(ValueError, match="chain: expected the chain of the loop's screws"):
+            loops.Loop(other, good.screws)
+        with pytest.raises(ValueError, match=r"chain: expected 3 joints \(one per screw\), got 2"):
+            loops.Loop(sj.Chain.from_spatial(good.screws[:, :2], np.eye(4)), good.screws)
+        with pytest.raises(ValueError, match="chain: expected a screwjet Chain"):
+            loops.Loop("chain", good.screws)
+        with pytest.raises(ValueError, match="NaN or inf"):
+            loops.Loop(good.chain, np.full((6, 3), np.nan))
+        assert loops.Loop(good.chain, good.screws).n == 3
+
+    def test_overflow_and_memory_limit(self):
+        # two prismatic joints along x and one along -x: closed at q = (a, a, 2a) for any a,
+        # but the translation 2a overflows for a = 1.5e308 (inf - inf = NaN must fail)
+        Y = np.column_stack([[0, 0, 0, 1, 0, 0], [0, 0, 0, 1, 0, 0], [0, 0, 0, -1, 0, 0]])
+        loop = loops.Loop.from_spatial(Y)
+        with pytest.raises(ValueError, match="does not close the loop"):
+            loops.local_mobility(loop, [1.5e308, 1.5e308, 1.7e308])
+        old = sj.get_memory_limit()
+        try:
+            sj.set_memory_limit(64)
+            with pytest.raises(ValueError, match="memory limit"):
+                loops.local_mobility(loop, np.zeros(3))
+        finally:
+            sj.set_memory_limit(old)
 
 
 def test_quadric_cone_union_of_planes():

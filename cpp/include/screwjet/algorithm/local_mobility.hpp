@@ -23,11 +23,18 @@ namespace screwjet {
 /// k - 1 <= kMaxOrder.
 inline constexpr int kMaxMobilityOrder = kMaxOrder + 1;
 
+/// Largest dimension localMobility searches by least squares on a unit sphere (the order-2
+/// zero set of two or more independent forms on ker J, a candidate failing at order >= 3):
+/// the search costs about m^5 (seconds at m = 11). Larger searches are refused.
+inline constexpr int kMaxMobilitySearchDim = 8;
+
 /// What the motion through a closed configuration looks like.
 enum class MobilityKind {
   Regular,      ///< one branch, all of ker J (or a rigid structure with ker J = 0)
   Bifurcation,  ///< two or more branches
-  Shaky         ///< dof < dim ker J with at most one branch (infinitesimally mobile)
+  Shaky,        ///< dof < dim ker J with at most one branch (infinitesimally mobile)
+  Cone          ///< the tangent set is a curved cone (an irreducible quadric cone of rank >= 3):
+                ///< a singular point that is not a union of smooth branches; dof = its dimension
 };
 
 inline const char* mobilityKindName(MobilityKind k) {
@@ -38,6 +45,8 @@ inline const char* mobilityKindName(MobilityKind k) {
       return "bifurcation";
     case MobilityKind::Shaky:
       return "shaky";
+    case MobilityKind::Cone:
+      return "cone";
   }
   return "?";
 }
@@ -69,8 +78,11 @@ struct LocalMobilityTpl {
   int first_order_dof = 0;  ///< dim ker J
   int dof = 0;              ///< the largest dimension of a branch (0 if rigid)
   MobilityKind kind = MobilityKind::Regular;
-  /// Orthonormal n x d bases of the tangent spaces of the branches through q.
+  /// Orthonormal n x d bases of the tangent spaces of the branches through q (empty for Cone).
   std::vector<Matrix> branches;
+  /// Cone only: n x r unit tangent lines sampled on the curved cone that pass every order
+  /// checked (its rulings); n x 0 otherwise.
+  Matrix rulings;
   Matrix kernel;    ///< n x first_order_dof, orthonormal basis K of ker J
   Matrix cokernel;  ///< 6 x (6 - rank J), orthonormal basis of the complement of image J
   std::vector<CompatibilityConditionTpl<Scalar>> conditions;  ///< every condition evaluated
@@ -407,6 +419,25 @@ std::optional<std::vector<Eigen::Matrix<S, Eigen::Dynamic, 1>>> binaryRoots(cons
   return out;
 }
 
+/// The one independent form of a set of symmetric m x m forms (their span has dimension 1,
+/// singular values of the stacked forms above tol), or nullopt.
+template <typename S>
+std::optional<DenseMatrix<S>> singleForm(const std::vector<DenseMatrix<S>>& rel, S tol) {
+  if (rel.empty()) return std::nullopt;
+  const Eigen::Index m = rel[0].rows();
+  DenseMatrix<S> M(m * m, Eigen::Index(rel.size()));
+  for (std::size_t l = 0; l < rel.size(); ++l) {
+    M.col(Eigen::Index(l)) = Eigen::Map<const Eigen::Matrix<S, Eigen::Dynamic, 1>>(rel[l].data(), m * m);
+  }
+  if (!M.allFinite()) fail("forms: expected finite order-2 forms, got inf/NaN (an intermediate value overflowed)");
+  const Eigen::JacobiSVD<DenseMatrix<S>> svd(M, Eigen::ComputeThinU);
+  if (svd.info() != Eigen::Success) fail("forms: the SVD of the order-2 forms did not converge");
+  const auto& s = svd.singularValues();
+  if (!(s(0) > tol) || (s.size() > 1 && s(1) > tol)) return std::nullopt;
+  DenseMatrix<S> B = Eigen::Map<const DenseMatrix<S>>(svd.matrixU().col(0).data(), m, m) * s(0);
+  return DenseMatrix<S>((B + B.transpose()) / S(2));
+}
+
 /// The common zero set of quadratic forms on R^m as a union of subspaces.
 template <typename S>
 struct QuadricCone {
@@ -497,8 +528,14 @@ QuadricCone<S> quadricCone(const std::vector<DenseMatrix<S>>& rel, S tol) {
 ///     least squares; when the minimum-norm earlier choices leave a residual, all z's are
 ///     solved jointly (damped Gauss-Newton) before a failure is declared. A failing subspace
 ///     is searched for directions that pass.
+///     A single independent nonzero form B (d1 >= 3) is solved exactly by its eigenvalues:
+///     definite -> rigid at order 2; semidefinite -> its kernel; indefinite of rank 2 -> two
+///     hyperplanes; indefinite of rank >= 3 -> an irreducible curved cone of dimension
+///     d1 - 1, whose sampled rulings are checked at the higher orders. Two or more
+///     independent forms need the sphere search: refused for d1 > kMaxMobilitySearchDim.
 ///  3. Kind: Regular (one branch, all of ker J), Bifurcation (two or more), Shaky (dof < d1,
-///     at most one branch).
+///     at most one branch), Cone (a curved cone, not a union of smooth branches: branches
+///     empty, dof its dimension, the passing sampled lines in rulings).
 /// Limits: passing every order up to `order` is a necessary condition (raise order to look
 /// further); for d1 >= 3 and for failing subspaces the zero set comes from sampling and local
 /// search, and a curved cone is reported as sampled lines with a note.
@@ -508,15 +545,18 @@ QuadricCone<S> quadricCone(const std::vector<DenseMatrix<S>>& rel, S tol) {
 ///                         above tol * s_max), the order-2 forms (relative to max_ij |S_i||S_j|)
 ///                         and the residuals |P F_k| / max(|F_k|, c^k) (c = max(1, max |S_i|)).
 /// \param[in] closure_tol  see LoopTpl::checkClosed.
+/// \param[in] memory_limit refuse (std::invalid_argument) forms over this many bytes.
 /// \throws std::invalid_argument for a wrong q, q not closing the loop, order or tol out of
-///         range.
+///         range, a Jacobian that overflows, forms over memory_limit, or a search over
+///         kMaxMobilitySearchDim dimensions.
 /// \note allocates; deterministic (seeded starts).
 template <typename S, typename Derived>
 LocalMobilityTpl<S> localMobility(const LoopTpl<S>& loop,
                                   const Eigen::MatrixBase<Derived>& q_in,
                                   int order = 3,
                                   S tol = S(1e-8),
-                                  S closure_tol = S(1e-9)) {
+                                  S closure_tol = S(1e-9),
+                                  std::size_t memory_limit = kDefaultMemoryLimit) {
   using Matrix = internal::DenseMatrix<S>;
   using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
   const ChainTpl<S>& chain = loop.chain();
@@ -528,6 +568,12 @@ LocalMobilityTpl<S> localMobility(const LoopTpl<S>& loop,
   internal::checkTolerance(closure_tol, "closure_tol");
   const Vec q = q_in;
   loop.checkClosed(q, closure_tol);
+  const int nj = chain.dof();
+  const long double form_bytes = 3.0L * 6.0L * (long double)nj * (long double)nj * (long double)sizeof(S);
+  if (form_bytes > (long double)memory_limit) {
+    internal::fail("local mobility: the order-2 forms of n = ", nj, " joints need about ",
+                   (unsigned long long)form_bytes, " bytes, over the memory limit of ", memory_limit, " bytes");
+  }
 
   internal::LoopContext<S> ctx(chain, q, order, tol);
   const Matrix& K = ctx.K();
@@ -542,7 +588,7 @@ LocalMobilityTpl<S> localMobility(const LoopTpl<S>& loop,
   int cone_dim = 0;
 
   // ---- order 2 on ker J ----
-  std::vector<Matrix> candidates;
+  std::vector<Matrix> candidates, ruling_candidates;
   if (d1 == 0) {
     out.notes.push_back("ker J = 0: the loop is rigid at first order (a structure)");
   } else if (order == 1) {
@@ -570,6 +616,53 @@ LocalMobilityTpl<S> localMobility(const LoopTpl<S>& loop,
       candidates.push_back(K);
     } else if (d1 == 1) {
       out.notes.push_back("d1 = 1 and a nonzero order-2 form: rigid at order 2");
+    } else if (d1 >= 3 && internal::singleForm<S>(rel, tol)) {
+      // One independent nonzero form B: its zero set from its eigenvalues, exactly.
+      const Matrix B = *internal::singleForm<S>(rel, tol);
+      const Eigen::SelfAdjointEigenSolver<Matrix> eig(B);
+      if (eig.info() != Eigen::Success) internal::fail("local mobility: the eigenvalues of the order-2 form did not converge");
+      const auto& lam = eig.eigenvalues();
+      const Matrix& V = eig.eigenvectors();
+      const S thr = S(10) * tol;
+      std::vector<Eigen::Index> pos, neg, zero;
+      for (Eigen::Index k = 0; k < lam.size(); ++k) (lam(k) > thr ? pos : lam(k) < -thr ? neg : zero).push_back(k);
+      Matrix Z(d1, Eigen::Index(zero.size()));
+      for (std::size_t k = 0; k < zero.size(); ++k) Z.col(Eigen::Index(k)) = V.col(zero[k]);
+      if (pos.empty() || neg.empty()) {
+        if (zero.empty()) {
+          out.notes.push_back("a single definite order-2 form on ker J: rigid at order 2");
+        } else {
+          candidates.push_back(K * Z);
+          out.notes.push_back(internal::concat("a single semidefinite order-2 form on ker J: the zero set is its kernel (dimension ",
+                                               zero.size(), ")"));
+        }
+      } else if (pos.size() + neg.size() == 2) {
+        const S l1 = lam(pos[0]), l2 = lam(neg[0]);
+        for (const S sg : {S(1), S(-1)}) {
+          Matrix P(d1, Z.cols() + 1);
+          P << Z, Vec(std::sqrt(-l2) * V.col(pos[0]) + sg * std::sqrt(l1) * V.col(neg[0]));
+          candidates.push_back(K * P);
+        }
+        out.notes.push_back("a single indefinite order-2 form of rank 2 on ker J: two hyperplanes");
+      } else {
+        // Rank >= 3 and indefinite: an irreducible quadric cone of dimension d1 - 1. Rulings
+        // a = p / sqrt(p^T B p) + n / sqrt(-n^T B n) + z (p, n, z in the positive, negative
+        // and zero eigenspaces) are sampled from seeded normals.
+        cone_dim = int(d1) - 1;
+        internal::Random rng(20140301);
+        for (Eigen::Index sample = 0; sample < 2 * d1 + 2; ++sample) {
+          Vec p = Vec::Zero(d1), ng = Vec::Zero(d1), z = Vec::Zero(d1);
+          for (const Eigen::Index k : pos) p += S(rng.normal()) * V.col(k);
+          for (const Eigen::Index k : neg) ng += S(rng.normal()) * V.col(k);
+          for (const Eigen::Index k : zero) z += S(rng.normal()) * V.col(k);
+          const Vec a = p / std::sqrt(p.dot(B * p)) + ng / std::sqrt(-ng.dot(B * ng)) + z;
+          if (a.allFinite() && a.norm() > S(0)) ruling_candidates.push_back(K * (a / a.norm()));
+        }
+        out.notes.push_back(internal::concat("a single indefinite order-2 form of rank ", pos.size() + neg.size(),
+                                             " on ker J: a curved cone of dimension ", cone_dim,
+                                             " (not a union of subspaces); ", ruling_candidates.size(),
+                                             " rulings sampled"));
+      }
     } else if (d1 == 2) {
       const auto roots = internal::binaryRoots<S>(rel, tol);
       if (roots) {
@@ -577,9 +670,14 @@ LocalMobilityTpl<S> localMobility(const LoopTpl<S>& loop,
       }
       if (candidates.empty()) out.notes.push_back("the order-2 binary forms have no common real root: rigid");
     } else {
+      if (d1 > kMaxMobilitySearchDim) {
+        internal::fail("local mobility: two or more independent order-2 forms on ker J need a search that grows "
+                       "like (dim ker J)^5; expected dim ker J <= ", kMaxMobilitySearchDim, ", got ", d1,
+                       " (a single nonzero form is handled exactly at any size)");
+      }
       internal::QuadricCone<S> cone = internal::quadricCone<S>(rel, tol);
-      for (const Matrix& E : cone.spaces) candidates.push_back(K * E);
       cone_dim = cone.cone_dim;
+      for (const Matrix& E : cone.spaces) (cone_dim > 0 ? ruling_candidates : candidates).push_back(K * E);
       out.notes.push_back(cone.note);
     }
   }
@@ -609,6 +707,11 @@ LocalMobilityTpl<S> localMobility(const LoopTpl<S>& loop,
       if (E.cols() == 1) continue;
       // Search the candidate for directions that pass.
       const Eigen::Index m = E.cols();
+      if (m > kMaxMobilitySearchDim) {
+        internal::fail("local mobility: a ", m, "-dimensional candidate fails at order <= ", order,
+                       " and its search grows like m^5; expected m <= ", kMaxMobilitySearchDim, ", got ", m,
+                       " (lower order to stop before it)");
+      }
       auto finalResidual = [&](const Vec& a) { return internal::sequentialResiduals<S>(ctx, Vec(E * a), order); };
       const std::vector<Vec> lines = internal::sphereZeros<S>(finalResidual, m, 4 * m + 4, tol, 7);
       std::vector<Vec> directions;
@@ -626,6 +729,21 @@ LocalMobilityTpl<S> localMobility(const LoopTpl<S>& loop,
   } else {
     for (const Matrix& E : candidates) branches.push_back(internal::orthonormalize<S>(E));
   }
+  std::vector<Vec> rulings;
+  for (const Matrix& L : ruling_candidates) {
+    const Matrix E = internal::orthonormalize<S>(L);
+    if (order >= 3) {
+      const auto [ok, worst] = internal::checkSubspace<S>(ctx, E, order);
+      record(E, worst);
+      if (!ok) continue;
+    }
+    rulings.push_back(internal::canonicalSignLargest<S>(Vec(E.col(0))));
+  }
+  out.rulings.resize(Eigen::Index(q.size()), Eigen::Index(rulings.size()));
+  for (std::size_t k = 0; k < rulings.size(); ++k) out.rulings.col(Eigen::Index(k)) = rulings[k];
+  if (cone_dim > 0 && !ruling_candidates.empty() && rulings.empty()) {
+    out.notes.push_back(internal::concat("every sampled ruling of the order-2 cone fails at order <= ", order));
+  }
 
   // Drop branches contained in others; canonical bases.
   std::stable_sort(branches.begin(), branches.end(),
@@ -642,8 +760,19 @@ LocalMobilityTpl<S> localMobility(const LoopTpl<S>& loop,
   }
   for (const Matrix& E : kept) out.branches.push_back(internal::canonicalBasis<S>(E));
   for (const Matrix& E : out.branches) out.dof = std::max(out.dof, int(E.cols()));
-  if (cone_dim > 0 && out.branches.size() >= 2) out.dof = std::max(out.dof, cone_dim);
-  if (out.branches.size() >= 2) {
+  if (!rulings.empty()) {
+    // A curved cone: one irreducible singular set, not branches (the subspaces the search may
+    // have found on it too are rulings of it).
+    for (const Matrix& E : out.branches) {
+      if (E.cols() == 1) {
+        out.rulings.conservativeResize(Eigen::NoChange, out.rulings.cols() + 1);
+        out.rulings.rightCols(1) = E;
+      }
+    }
+    out.branches.clear();
+    out.dof = cone_dim;
+    out.kind = MobilityKind::Cone;
+  } else if (out.branches.size() >= 2) {
     out.kind = MobilityKind::Bifurcation;
   } else if (out.dof < d1) {
     out.kind = MobilityKind::Shaky;
