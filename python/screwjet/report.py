@@ -409,6 +409,7 @@ def _loop_report(target: Target, q: np.ndarray, order: int) -> Report:
         (
             f"local mobility (constraints to order {mob.order}): {mob.kind}, "
             f"DOF {mob.dof} (first order {mob.first_order_dof}), {len(mob.branches)} branch(es)"
+            + (f", {mob.rulings.shape[1]} sampled ruling(s)" if mob.kind == "cone" else "")
         ),
         f"Chebychev-Grubler-Kutzbach count ({space}): {mobility_count}",
         f"Lie closure of the joint screws: {closure.kind} (dimension {closure.dim})",

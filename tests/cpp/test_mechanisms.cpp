@@ -608,6 +608,30 @@ TEST(LocalMobility, GenericSpatialFourBarIsRigid) {
   EXPECT_EQ(m.dof, 0);
 }
 
+TEST(LocalMobility, NonFiniteClosureAndLimitsRaise) {
+  // Two prismatic joints along x and one along -x: fk translation (a + b - c, 0, 0) overflows to
+  // inf for a = b = 1.5e308; the closure test must fail (it compares with <=, so NaN fails too).
+  Matrix6X<double> Y = Matrix6X<double>::Zero(6, 3);
+  Y(3, 0) = Y(3, 1) = 1;
+  Y(3, 2) = -1;
+  const Loop loop = Loop::fromSpatial(Y);
+  EXPECT_THROW(loop.checkClosed(Eigen::Vector3d(1.5e308, 1.5e308, 1.7e308), 1e-9), std::invalid_argument);
+  EXPECT_THROW(screwjet::localMobility(loop, Eigen::Vector3d(1.5e308, 1.5e308, 1.7e308)), std::invalid_argument);
+  EXPECT_THROW(screwjet::localMobility(loop, Eigen::Vector3d::Zero().eval(), 3, 1e-8, 1e-9, std::size_t(64)),
+               std::invalid_argument);
+  // Revolutes alternately about z and y through points of the x axis: ker J of dimension 9
+  // with two independent order-2 forms; the sphere search over 9 > kMaxMobilitySearchDim
+  // dimensions is refused.
+  std::vector<screwjet::Vector6<double>> cols;
+  for (int k = 0; k < 13; ++k) cols.push_back(rev(k % 2 == 0 ? V3(0, 0, 1) : V3(0, 1, 0), V3(0.7 * k, 0, 0)));
+  try {
+    (void)screwjet::localMobility(Loop::fromSpatial(columns(cols)), VecX::Zero(13).eval());
+    ADD_FAILURE() << "expected a refusal";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("expected dim ker J <= 8, got 9"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LocalMobility, RejectsBadInput) {
   EXPECT_THROW(Loop::fromSpatial(Matrix6X<double>(6, 0)), std::invalid_argument);
   const Matrix6X<double> two = columns({rev(V3(0, 0, 1), V3::Zero()), rev(V3(0, 0, 1), V3(1, 0, 0))});

@@ -462,7 +462,7 @@ class TestSpatialLoops:
         theta = self.bennett_angles(0.9)
         Y, F = dh_loop_screws(theta, self.links())
         np.testing.assert_allclose(F, np.eye(4), atol=1e-12)  # the DH chain closes
-        assert 6 * (4 - 1) - 5 * 4 == -2  # Chebychev-Grubler-Kutzbach says overconstrained
+        # Chebychev-Grubler-Kutzbach: 6 (4 - 1) - 5 * 4 = -2, overconstrained; yet DOF 1
         loop = loops.Loop.from_spatial(Y, home=F)
         m = loops.local_mobility(loop, np.zeros(4), order=5)
         assert (m.kind, m.first_order_dof, m.dof) == ("regular", 1, 1)

@@ -572,7 +572,7 @@ LocalMobilityTpl<S> localMobility(const LoopTpl<S>& loop,
   const long double form_bytes = 3.0L * 6.0L * (long double)nj * (long double)nj * (long double)sizeof(S);
   if (form_bytes > (long double)memory_limit) {
     internal::fail("local mobility: the order-2 forms of n = ", nj, " joints need about ",
-                   (unsigned long long)form_bytes, " bytes, over the memory limit of ", memory_limit, " bytes");
+                   internal::shortNumber(double(form_bytes), 4), " bytes, over the memory limit of ", memory_limit, " bytes");
   }
 
   internal::LoopContext<S> ctx(chain, q, order, tol);

@@ -152,7 +152,7 @@ SingularityEscapeTpl<S> singularityEscape(const ChainTpl<S>& chain,
   const long double form_bytes = 3.0L * 6.0L * (long double)n * (long double)n * (long double)sizeof(S);
   if (form_bytes > (long double)memory_limit) {
     internal::fail("singularity escape: the second-order forms of n = ", n, " joints need about ",
-                   (unsigned long long)form_bytes, " bytes, over the memory limit of ", memory_limit, " bytes");
+                   internal::shortNumber(double(form_bytes), 4), " bytes, over the memory limit of ", memory_limit, " bytes");
   }
   SingularityEscapeTpl<S> out;
   out.task = task;
