@@ -107,6 +107,7 @@ py::dict mobilityOut(const LocalMobility& r) {
   out["dof"] = r.dof;
   out["kind"] = mobilityKindName(r.kind);
   out["branches"] = branches;
+  out["rulings"] = matrixOut(r.rulings);
   out["kernel"] = matrixOut(r.kernel);
   out["cokernel"] = matrixOut(r.cokernel);
   out["conditions"] = conditions;
@@ -155,7 +156,7 @@ do not apply) and rotation_rank.)doc");
         Matrix6X<double> basis;
         {
           py::gil_scoped_release release;
-          basis = motionSpace(c.chain(), q, order, tol);
+          basis = motionSpace(c.chain(), q, order, tol, memoryLimit());
         }
         return matrixOut(basis);
       },
@@ -175,9 +176,10 @@ Returns
         std::optional<Vector3<double>> point;
         if (!point_obj.is_none()) point = vector3(point_obj, "point");
         SingularityEscape r;
+        const std::size_t limit = memoryLimit();
         {
           py::gil_scoped_release release;
-          r = singularityEscape(c.chain(), q, task, point, tol);
+          r = singularityEscape(c.chain(), q, task, point, tol, limit);
         }
         const Eigen::Index n = c.chain().dof();
         py::dict out;
@@ -186,7 +188,7 @@ Returns
         out["forms"] = stackOut(r.forms, n, n);
         out["sides"] = names(r.sides);
         out["kernel"] = matrixOut(r.kernel);
-        out["kernel_sides"] = names(r.kernel_sides);
+        out["full_sides"] = names(r.full_sides);
         out["notes"] = strings(r.notes);
         return out;
       },
@@ -195,8 +197,8 @@ Returns
 
 Returns
 -------
-dict with rank, directions (rows, c), forms (c, n, n), sides, kernel (n, n - rank),
-kernel_sides and notes.)doc");
+dict with rank, directions (rows, c), forms (c, n, n), sides (the forms on ker J),
+kernel (n, n - rank), full_sides (the forms over all x) and notes.)doc");
 
   m.def(
       "_check_loop",
@@ -213,9 +215,10 @@ kernel_sides and notes.)doc");
         const Loop loop = makeLoop(screws_obj, py::none(), closure_tol);
         const Eigen::VectorXd q = configuration(loop.numJoints(), q_obj);
         LocalMobility r;
+        const std::size_t limit = memoryLimit();
         {
           py::gil_scoped_release release;
-          r = localMobility(loop, q, order, tol, closure_tol);
+          r = localMobility(loop, q, order, tol, closure_tol, limit);
         }
         return mobilityOut(r);
       },
@@ -224,7 +227,7 @@ kernel_sides and notes.)doc");
 
 Returns
 -------
-dict with first_order_dof, dof, kind, branches (list of (n, d) arrays), kernel, cokernel,
+dict with first_order_dof, dof, kind, branches (list of (n, d) arrays), rulings (n, r), kernel, cokernel,
 conditions (tuples (order, directions, residual, satisfied, forms or None)), order, tol and
 notes.)doc");
 

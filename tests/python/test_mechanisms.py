@@ -337,11 +337,11 @@ class TestPlanarLoops:
         # sides 1, 1, 2: the triangle inequality is tight, so it is rigid; the middle joint
         # can move normal to the line at first order
         m = loops.local_mobility(planar_loop([(0, 0), (1, 0), (2, 0)]), np.zeros(3))
-        assert (m.kind, m.first_order_dof, m.dof, m.branches) == ("shaky", 1, 0, [])
+        assert (m.kind, m.first_order_dof, m.dof, m.branches) == ("shaky", 1, 0, ())
 
     def test_proper_triangle_is_a_rigid_structure(self):
         m = loops.local_mobility(planar_loop([(0, 0), (1, 0), (0.3, 0.8)]), np.zeros(3))
-        assert (m.kind, m.first_order_dof, m.dof, m.branches) == ("regular", 0, 0, [])
+        assert (m.kind, m.first_order_dof, m.dof, m.branches) == ("regular", 0, 0, ())
 
     def test_stretched_pentagon_is_shaky(self):
         # ground 4 = 1 + 1 + 1 + 1: fully stretched, rigid; ker J has dimension 3
@@ -350,9 +350,66 @@ class TestPlanarLoops:
 
     def test_folded_five_bar_cone(self):
         # collinear but not stretched: the order-2 cone in the 3-dim ker J is a quadric cone
+        # signed edges w = (2, -1, 2, -1.5, -1.5) along x; with edge angles phi (phi_i =
+        # q_0 + ... + q_i, the ground edge fixed) closure needs sum w_i phi_i = 0 at first
+        # order and sum w_i phi_i^2 = 0 at second: diag(w) on w^T phi = 0 modulo rotations
+        # has signature (1, 2), an irreducible quadric cone of dimension 2, not branches
         m = loops.local_mobility(planar_loop([(x, 0) for x in (0, 2, 1, 3, 1.5)]), np.zeros(5))
-        assert (m.first_order_dof, m.dof, m.kind) == (3, 2, "bifurcation")
+        assert (m.first_order_dof, m.dof, m.kind, m.branches) == (3, 2, "cone", ())
         assert any("curved cone of dimension 2" in note for note in m.notes)
+        assert m.rulings.shape[0] == 5 and m.rulings.shape[1] >= 3
+        w = np.array([2, -1, 2, -1.5])
+        phi = np.cumsum(m.rulings, axis=0)[:4]
+        np.testing.assert_allclose(w @ phi, 0, atol=1e-9)
+        np.testing.assert_allclose(w @ phi**2, 0, atol=1e-7)
+
+    def test_long_flat_polygon_is_solved_exactly(self):
+        # a flat 14-gon: ker J of dimension 12, one in-plane form with the signature of the
+        # signed edges (6, 6): a cone of dimension 11, found from the eigenvalues at once
+        pts = [(x, 0) for x in range(7)] + [(6.5 - x, 0) for x in range(7)]
+        m = loops.local_mobility(planar_loop(pts), np.zeros(14))
+        assert (m.first_order_dof, m.dof, m.kind) == (12, 11, "cone")
+
+    def test_large_searches_are_refused(self):
+        # revolutes alternately about z and about y through points of the x axis: image J =
+        # span{w_y, w_z, v_y, v_z}, ker J of dimension 13 - 4 = 9, and two independent
+        # order-2 forms (v_x from pairs of parallel axes, w_x = z x y from the interleaved
+        # z-y pairs): the sphere search is refused
+        Y = np.column_stack(
+            [rev(Z if k % 2 == 0 else [0, 1, 0], [0.7 * k, 0, 0]) for k in range(13)]
+        )
+        with pytest.raises(ValueError, match=r"expected dim ker J <= 8, got 9"):
+            loops.local_mobility(loops.Loop.from_spatial(Y), np.zeros(13))
+
+    def test_direct_loop_construction_is_validated(self):
+        good = loops.Loop.from_spatial(np.column_stack([rev(Z, [x, 0, 0]) for x in (0, 1, 2)]))
+        other = sj.Chain.from_spatial(
+            np.column_stack([rev(Z, [x, 0, 0]) for x in (0, 1, 3)]), np.eye(4)
+        )
+        with pytest.raises(ValueError, match="chain: expected the chain of the loop's screws"):
+            loops.Loop(other, good.screws)
+        with pytest.raises(ValueError, match=r"chain: expected 3 joints \(one per screw\), got 2"):
+            loops.Loop(sj.Chain.from_spatial(good.screws[:, :2], np.eye(4)), good.screws)
+        with pytest.raises(ValueError, match="chain: expected a screwjet Chain"):
+            loops.Loop("chain", good.screws)
+        with pytest.raises(ValueError, match="NaN or inf"):
+            loops.Loop(good.chain, np.full((6, 3), np.nan))
+        assert loops.Loop(good.chain, good.screws).n == 3
+
+    def test_overflow_and_memory_limit(self):
+        # two prismatic joints along x and one along -x: closed at q = (a, a, 2a) for any a,
+        # but the translation 2a overflows for a = 1.5e308 (inf - inf = NaN must fail)
+        Y = np.column_stack([[0, 0, 0, 1, 0, 0], [0, 0, 0, 1, 0, 0], [0, 0, 0, -1, 0, 0]])
+        loop = loops.Loop.from_spatial(Y)
+        with pytest.raises(ValueError, match="does not close the loop"):
+            loops.local_mobility(loop, [1.5e308, 1.5e308, 1.7e308])
+        old = sj.get_memory_limit()
+        try:
+            sj.set_memory_limit(64)
+            with pytest.raises(ValueError, match="memory limit"):
+                loops.local_mobility(loop, np.zeros(3))
+        finally:
+            sj.set_memory_limit(old)
 
 
 def test_quadric_cone_union_of_planes():
@@ -405,7 +462,7 @@ class TestSpatialLoops:
         theta = self.bennett_angles(0.9)
         Y, F = dh_loop_screws(theta, self.links())
         np.testing.assert_allclose(F, np.eye(4), atol=1e-12)  # the DH chain closes
-        assert 6 * (4 - 1) - 5 * 4 == -2  # Chebychev-Grubler-Kutzbach says overconstrained
+        # Chebychev-Grubler-Kutzbach: 6 (4 - 1) - 5 * 4 = -2, overconstrained; yet DOF 1
         loop = loops.Loop.from_spatial(Y, home=F)
         m = loops.local_mobility(loop, np.zeros(4), order=5)
         assert (m.kind, m.first_order_dof, m.dof) == ("regular", 1, 1)
@@ -511,6 +568,13 @@ def arm_6r() -> sj.Chain:
     return sj.Chain.from_spatial(Y, home)
 
 
+def planar_2r():
+    """Links 2 and 1 along x, revolute about z; tip at (3, 0, 0) at q = 0."""
+    home = np.eye(4)
+    home[0, 3] = 3.0
+    return sj.Chain.from_spatial(np.column_stack([rev(Z, [0, 0, 0]), rev(Z, [2, 0, 0])]), home)
+
+
 class TestSingularityEscape:
     def test_stretched_planar_arm_moves_inward_only(self, rng):
         chain = planar_3r()
@@ -551,13 +615,18 @@ class TestSingularityEscape:
         # planar screws (z, (0, -x_i, 0)): image span{w_z, v_y}, rank 2
         assert r.rank == 2
         assert r.directions.shape == (6, 4)
-        # in-plane missing direction v_x: [S_j, S_i] = (0, p_i - p_j), zero diagonal, so the
-        # form is indefinite; the out-of-plane directions need third order (planar chain)
-        assert r.sides == ("two-sided", "undetermined", "undetermined", "undetermined")
+        # in-plane missing direction v_x: on ker J = (1, -2, 1) the form is nonzero, so it is
+        # one-sided (the boundary test, MATH.md §7.4); over all x its diagonal is zero
+        # ([S_i, S_i] = 0), so the full form is indefinite; the out-of-plane directions
+        # need third order (planar chain)
+        assert r.sides == ("one-sided", "undetermined", "undetermined", "undetermined")
+        assert r.full_sides[0] == "two-sided"
         assert same_line(r.directions[:, 0], [0, 0, 0, 1, 0, 0])
-        # on ker J = (1, -2, 1) the form is -2 != 0: one-sided (MATH.md §7.4's phrasing)
         assert same_line(r.kernel, [1, -2, 1])
-        assert r.kernel_sides[0] == "one-sided"
+        # the direction points to the reachable side: V' = F_2(k) along k in ker J
+        k = np.array([1.0, -2.0, 1.0])
+        V1 = sj.twist_derivatives(chain, np.vstack([np.zeros(3), k, np.zeros(3)]))[1]
+        assert r.directions[:, 0] @ V1 > 0.5
         for _ in range(3):
             x = rng.standard_normal(3)
             V1 = sj.twist_derivatives(chain, np.vstack([np.zeros(3), x, np.zeros(3)]))[1]
@@ -576,8 +645,60 @@ class TestSingularityEscape:
         assert r.directions.shape == (6, 1)
         assert same_line(r.kernel, [0, 0, 0, 1, 0, -1])
         np.testing.assert_allclose(r.directions.T @ sj.jacobian(chain, q), 0, atol=1e-12)
-        # turning joint 5 with 4 or with 6 rotates about w_4 x w_5 one way or the other
-        assert r.sides == ("two-sided",)
+        # on ker J (4 and 6 turned against each other, S_4 = S_6) the form vanishes: third
+        # order decides (a wrist singularity is no workspace boundary); over all x, turning
+        # joint 5 with 4 or with 6 rotates about w_4 x w_5 one way or the other
+        assert r.sides == ("undetermined",)
+        assert r.full_sides == ("two-sided",)
+
+    def test_folded_two_link_arm_is_on_the_inner_boundary(self, rng):
+        # links 2 and 1 folded at q = (0, pi): the tip (1, 0, 0) is on the inner workspace
+        # circle of radius 2 - 1 = 1; no nearby configuration gets inside it
+        chain = planar_2r()
+        q = np.array([0.0, np.pi])
+        r = singularity.singularity_escape(chain, q, task="position")
+        assert r.rank == 1
+        assert r.sides == ("one-sided", "undetermined")
+        np.testing.assert_allclose(r.directions[:, 0], [1, 0, 0], atol=1e-9)  # outward
+        radii = [
+            np.linalg.norm(sj.fk(chain, q + dq)[:3, 3])
+            for dq in 0.05 * rng.standard_normal((200, 2))
+        ]
+        assert min(radii) >= 1.0 - 1e-12
+        assert max(radii) > 1.0 + 1e-4  # the outer side is reached
+
+    def test_injective_jacobian_leaves_the_complement_unreachable(self):
+        r = singularity.singularity_escape(planar_2r(), [0.3, 0.7])
+        assert (r.rank, r.kernel.shape) == (2, (2, 0))
+        assert r.sides == ("unreachable",) * 4
+        assert any("unreachable" in note for note in r.notes)
+
+    def test_overflowing_intermediates_raise(self):
+        chain = sj.Chain.from_spatial(
+            np.column_stack([[0, 0, 0, 1, 0, 0], [0, 0, 0, 1, 0, 0], rev(Z, [0, 0, 0])]), np.eye(4)
+        )
+        q = [1.5e308, 1.5e308, 0.0]
+        for _ in range(2):
+            with pytest.raises(ValueError, match="overflowed"):
+                sj.motion_space(chain, q, order=1)
+            with pytest.raises(ValueError, match="overflowed"):
+                singularity.singularity_escape(chain, q)
+            with pytest.raises(ValueError, match="overflowed"):
+                singularity.singularity_escape(chain, q, task="position")
+        far = [1.7e308, -1.7e308, 1.7e308]
+        with pytest.raises(ValueError, match="overflowed"):
+            singularity.singularity_escape(planar_3r(), [0.1, 0.2, 0.3], "position", point=far)
+
+    def test_memory_limit_is_honoured(self):
+        old = sj.get_memory_limit()
+        try:
+            sj.set_memory_limit(64)
+            with pytest.raises(ValueError, match="memory limit"):
+                singularity.singularity_escape(planar_3r(), np.zeros(3))
+            with pytest.raises(ValueError, match="limit"):
+                sj.motion_space(planar_3r(), np.zeros(3), order=3)
+        finally:
+            sj.set_memory_limit(old)
 
     def test_bad_input(self):
         chain = planar_3r()
