@@ -291,13 +291,6 @@ inline py::array_t<double> emptyArray(const std::vector<py::ssize_t>& shape) {
   return emptyArray(shape.data(), int(shape.size()));
 }
 
-/// A new float64 array of the given shape; strides default to C order.
-inline py::array_t<double> newArray(std::vector<py::ssize_t> shape,
-                                    std::vector<py::ssize_t> strides = {}) {
-  if (strides.empty()) return py::array_t<double>(shape);
-  return py::array_t<double>(shape, strides);
-}
-
 /// Clears the array's writeable flag through the numpy C struct (no Python attribute calls).
 inline void makeReadOnly(py::array& a) {
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
