@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "screwjet/screwjet.hpp"
+#include "worker_pool.hpp"
 
 namespace screwjet::python {
 
@@ -233,8 +234,8 @@ class PyChain {
 constexpr long double kHoldGilBelow = 2048;
 
 /// Runs work(data, begin, end) over [0, count) on num_threads threads with the GIL released
-/// (kept for small single-threaded work), each thread with its own workspace; rethrows the
-/// first worker exception afterwards.
+/// (kept for small single-threaded work): the calling thread and persistent pool workers
+/// (worker_pool.hpp), each with its own workspace; rethrows the first exception afterwards.
 template <typename W = Data, typename Work>
 void runBatch(const PyChain& chain, Frame frame, int order, int body, py::ssize_t count,
               int num_threads, Work&& work) {
@@ -254,24 +255,34 @@ void runBatch(const PyChain& chain, Frame frame, int order, int body, py::ssize_
   for (int t = 0; t < threads; ++t) leases.push_back(chain.acquire<W>(frame, order, body));
   py::gil_scoped_release release;
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-  auto share = [&](int t) {
+  // Participant t works with leases[t]; the first exception of each is kept for afterwards.
+  auto run = [&](int t, py::ssize_t b0, py::ssize_t b1) {
+    if (errors[std::size_t(t)]) return;
     try {
-      work(*leases[std::size_t(t)], count * t / threads, count * (t + 1) / threads);
+      work(*leases[std::size_t(t)], b0, b1);
     } catch (...) {
       errors[std::size_t(t)] = std::current_exception();
     }
   };
-  std::vector<std::thread> pool;  // threads - 1 workers; the calling thread takes share 0
-  pool.reserve(std::size_t(threads) - 1);
-  for (int t = 1; t < threads; ++t) {
-    try {
-      pool.emplace_back(share, t);
-    } catch (const std::system_error&) {  // no thread to be had: do that share here
-      share(t);
+  using Run = decltype(run);
+  const BatchJob job{[](void* ctx, int t, std::int64_t b0, std::int64_t b1) {
+                       (*static_cast<Run*>(ctx))(t, py::ssize_t(b0), py::ssize_t(b1));
+                     },
+                     &run, std::int64_t(count), threads};
+  if (!runOnPool(job)) {  // pool busy or oversubscribed: threads of this call, static shares
+    auto share = [&](int t) { run(t, count * t / threads, count * (t + 1) / threads); };
+    std::vector<std::thread> pool;  // threads - 1 workers; the calling thread takes share 0
+    pool.reserve(std::size_t(threads) - 1);
+    for (int t = 1; t < threads; ++t) {
+      try {
+        pool.emplace_back(share, t);
+      } catch (const std::system_error&) {  // no thread to be had: do that share here
+        share(t);
+      }
     }
+    share(0);
+    for (auto& th : pool) th.join();
   }
-  share(0);
-  for (auto& th : pool) th.join();
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
 }

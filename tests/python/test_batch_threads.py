@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import math
+import multiprocessing
+import os
 import pickle
+import warnings
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -37,6 +40,11 @@ def all_results(chain, q, num_threads=1):
                     chain, q, order, frame, body, num_threads=num_threads
                 )
     return out
+
+
+def _dense_batch(chain, Q):
+    """Module level, so that a forked pool worker can run it."""
+    return sj.jacobian_derivative(chain, Q, 1, num_threads=2)
 
 
 def assert_same(a, b):
@@ -114,6 +122,33 @@ class TestWorkerThreads:
     def test_single_q_ignores_num_threads(self, mixed_case):
         c, q = mixed_case.chain, mixed_case.q
         assert_same(all_results(c, q, 4), all_results(c, q, 1))
+
+    def test_pool_reused_across_sizes_and_thread_counts(self, case_by_name, rng):
+        """Back-to-back batches on the persistent workers, sizes that do not split evenly into
+        chunks, thread counts that grow and shrink: every row equals its single call."""
+        c = case_by_name("panda").chain
+        for B in (2, 3, 17, 129, 1001):
+            Q = rng.uniform(-2, 2, (B, 7))
+            expected = np.stack([sj.jacobian_derivative(c, q, 1) for q in Q])
+            for num_threads in (2, 2, 1, 2):
+                np.testing.assert_array_equal(
+                    sj.jacobian_derivative(c, Q, 1, num_threads=num_threads), expected
+                )
+
+    @pytest.mark.skipif(not hasattr(os, "fork"), reason="needs os.fork")
+    def test_batch_in_forked_child(self, case_by_name, rng):
+        """A child forked after the parent's workers exist has none of them: its batches must
+        run (on workers of its own), not wait for threads that were not forked."""
+        c = case_by_name("panda").chain
+        Q = rng.uniform(-2, 2, (400, 7))
+        expected = sj.jacobian_derivative(c, Q, 1, num_threads=2)  # parent's workers started
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", DeprecationWarning)  # fork with threads, 3.12+
+            ctx = multiprocessing.get_context("fork")
+            with ctx.Pool(1) as pool:
+                result = pool.apply_async(_dense_batch, (c, Q))
+                got = result.get(timeout=60)
+        np.testing.assert_array_equal(got, expected)
 
     def test_large_batch(self, case_by_name, rng):
         c = case_by_name("panda")

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "worker_pool.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <system_error>
+#include <thread>
+#include <vector>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define SCREWJET_CPU_RELAX() _mm_pause()
+#else
+#define SCREWJET_CPU_RELAX() std::this_thread::yield()
+#endif
+
+namespace screwjet::python {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// How long a worker waits, awake, for the next batch before it sleeps.
+constexpr auto kSpinBeforeSleep = std::chrono::microseconds(1000);
+
+class WorkerPool {
+ public:
+  WorkerPool() : owner_pid_(getpid()) {}
+  // Never destroyed (see pool()): its workers may be asleep in cv_ when the process exits.
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  pid_t ownerPid() const { return owner_pid_; }
+
+  bool run(const BatchJob& job) {
+    std::unique_lock<std::mutex> busy(busy_, std::try_to_lock);
+    if (!busy.owns_lock()) return false;  // another thread's batch: it runs its own way
+    const int workers = job.threads - 1;
+    if (!ensureWorkers(workers)) return false;
+    // Chunks small enough to balance a late-starting worker, large enough to keep the shared
+    // counter cold: about eight per participant.
+    chunk_ = std::max<std::int64_t>(1, job.count / (std::int64_t(job.threads) * 8));
+    next_.store(0, std::memory_order_relaxed);
+    job_ = job;
+    pending_.store(workers, std::memory_order_relaxed);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      assigned_ = workers;
+      generation_.fetch_add(1, std::memory_order_release);
+    }
+    if (sleepers_.load(std::memory_order_acquire) > 0) cv_.notify_all();
+    takeChunks(0);
+    // The job lives on the caller's stack: wait until every assigned worker is out of it.
+    for (long polls = 1; pending_.load(std::memory_order_acquire) != 0; ++polls) {
+      if (polls % 4096 == 0) std::this_thread::yield();  // a worker not yet scheduled
+      SCREWJET_CPU_RELAX();
+    }
+    return true;
+  }
+
+ private:
+  bool ensureWorkers(int count) {
+    while (int(threads_.size()) < count) {
+      const int index = int(threads_.size()) + 1;  // participant number
+      // The worker waits for the generation after this one (the batch about to be posted);
+      // reading it in the new thread could already see that batch and miss it.
+      const std::uint64_t seen = generation_.load(std::memory_order_acquire);
+      try {
+        threads_.emplace_back([this, index, seen] { loop(index, seen); });
+      } catch (const std::system_error&) {
+        return false;
+      }
+      threads_.back().detach();
+    }
+    return true;
+  }
+
+  void takeChunks(int participant) {
+    for (;;) {
+      const std::int64_t begin = next_.fetch_add(chunk_, std::memory_order_relaxed);
+      if (begin >= job_.count) return;
+      job_.body(job_.ctx, participant, begin, std::min(job_.count, begin + chunk_));
+    }
+  }
+
+  void loop(int participant, std::uint64_t seen) {
+    for (;;) {
+      // Awake for kSpinBeforeSleep after the last batch, then asleep until the next.
+      const auto deadline = Clock::now() + kSpinBeforeSleep;
+      int polls = 0;
+      while (generation_.load(std::memory_order_acquire) == seen) {
+        SCREWJET_CPU_RELAX();
+        if (++polls % 64 == 0 && Clock::now() > deadline) {
+          std::unique_lock<std::mutex> lock(mutex_);
+          sleepers_.fetch_add(1, std::memory_order_acq_rel);
+          cv_.wait(lock, [&] { return generation_.load(std::memory_order_acquire) != seen; });
+          sleepers_.fetch_sub(1, std::memory_order_acq_rel);
+          break;
+        }
+      }
+      int assigned;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        seen = generation_.load(std::memory_order_acquire);
+        assigned = assigned_;
+      }
+      // Workers beyond this batch's thread count sit it out; the caller does not wait on them.
+      if (participant > assigned) continue;
+      takeChunks(participant);
+      pending_.fetch_sub(1, std::memory_order_acq_rel);
+    }
+  }
+
+  const pid_t owner_pid_;
+  std::mutex busy_;  // held by the one caller whose batch the pool runs
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<int> sleepers_{0};
+  int assigned_ = 0;  // workers 1..assigned_ take part in the current batch (under mutex_)
+  std::vector<std::thread> threads_;  // detached; kept for their count
+  BatchJob job_{};
+  std::int64_t chunk_ = 1;
+  alignas(64) std::atomic<std::int64_t> next_{0};
+  alignas(64) std::atomic<int> pending_{0};
+};
+
+WorkerPool* pool() {
+  // Leaked on purpose: destroying it at exit would need to wake and join sleeping workers.
+  // A forked child has none of the parent's threads: it starts a pool of its own.
+  static std::mutex guard;
+  static WorkerPool* current = nullptr;
+  std::lock_guard<std::mutex> lock(guard);
+  if (current == nullptr || current->ownerPid() != getpid()) current = new WorkerPool();
+  return current;
+}
+
+}  // namespace
+
+bool runOnPool(const BatchJob& job) {
+  if (job.threads < 2) return false;
+  const unsigned cores = std::thread::hardware_concurrency();
+  if (cores != 0 && unsigned(job.threads) > cores) return false;  // oversubscribed: no spinning
+  return pool()->run(job);
+}
+
+}  // namespace screwjet::python
