@@ -175,11 +175,44 @@ void hybridStep(DataTpl<S>& d) {
   }
 }
 
+// Order 1 in the hybrid frame straight from the hybrid screws H_i = (w_i, u_i), u_i = v_i +
+// w_i x p: the Leibniz rule of MATH.md §4 at v = 1, d_b H_i = (d_b w_i, d_b v_i + d_b w_i x p
+// + w_i x d_b p) with d_b p = u_b, reduces by the Jacobi identity to
+//   d_b H_i = (w_b x w_i, w_b x u_i)  for b < i,   (0, w_i x u_b)  for b >= i,
+// two cross products per entry instead of the spatial brackets and the point blocks. Only
+// when order 1 is the top order: higher orders build on the spatial and point blocks.
+template <typename S>
+void hybridFirstOrder(DataTpl<S>& d) {
+  const int na = d.active_joints;
+  const Block6<S>& H = d.derivatives[0];
+  Block6<S>& out = d.derivatives[1];
+  for (int i = 0; i < na; ++i) {
+    const Vector3<S> wi(H(0, i), H(1, i), H(2, i)), ui(H(3, i), H(4, i), H(5, i));
+    for (int b = 0; b < na; ++b) {
+      const Vector3<S> wb(H(0, b), H(1, b), H(2, b)), ub(H(3, b), H(4, b), H(5, b));
+      const std::int64_t c = std::int64_t(i) * na + b;  // colex order of (i; b): b ascending
+      Vector3<S> w, u;
+      if (b < i) {
+        w = wb.cross(wi);
+        u = wb.cross(ui);
+      } else {
+        w.setZero();
+        u = wi.cross(ub);
+      }
+      for (int k = 0; k < 3; ++k) {
+        out(k, c) = w(k);
+        out(k + 3, c) = u(k);
+      }
+    }
+  }
+}
+
 // Orders are cumulative: order v needs order v - 1, one bracket per entry.
-template <int Order, typename S>
+// Top: Order is the highest order asked for (the blocks below it are built on the way).
+template <int Order, typename S, bool Top = true>
 void derivativesUpTo(DataTpl<S>& d) {
   static_assert(Order >= 1 && Order <= kMaxOrder, "Order outside 1..SCREWJET_MAX_ORDER");
-  if constexpr (Order > 1) derivativesUpTo<Order - 1>(d);
+  if constexpr (Order > 1) derivativesUpTo<Order - 1, S, false>(d);
   const OrderLayout& L = d.layouts[Order];
   switch (d.frame) {
     case Frame::Spatial:
@@ -189,6 +222,10 @@ void derivativesUpTo(DataTpl<S>& d) {
       recursionStep<false>(L, d.derivatives[0], d.derivatives[Order - 1], d.derivatives[Order]);
       break;
     case Frame::Hybrid:
+      if constexpr (Order == 1 && Top) {
+        hybridFirstOrder(d);
+        break;
+      }
       if constexpr (Order == 1) d.point_derivatives[0].col(0) = d.target.p;
       recursionStep<true>(L, d.spatial_derivatives[0], d.spatial_derivatives[Order - 1],
                           d.spatial_derivatives[Order]);

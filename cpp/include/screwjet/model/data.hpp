@@ -47,7 +47,8 @@ struct DataTpl {
   std::vector<Block6<Scalar>> derivatives;
   /// Hybrid only: the spatial derivative blocks ([0]: the spatial screws) and the derivatives
   /// of the target origin p, point_derivatives[m] = 3 x C(active + m - 1, m) for
-  /// m = 0..max_order + 1 ([0] = p), colex order.
+  /// m = 0..max_order + 1 ([0] = p), colex order. Not filled when order 1 is the top order
+  /// computed (its hybrid block comes straight from the hybrid screws).
   std::vector<Block6<Scalar>> spatial_derivatives;
   std::vector<Matrix3X<Scalar>> point_derivatives;
   /// Recursion tables per order (spatial tables for the hybrid frame).
