@@ -29,6 +29,7 @@ os.environ["XLA_FLAGS"] = (
 import argparse
 import platform
 import statistics
+import subprocess
 import sys
 import time
 import warnings
@@ -72,6 +73,7 @@ class Timer:
         self.min_time = 0.02 if quick else 0.2
         self.repeats = 3 if quick else 7
         self.slow_repeats = 1 if quick else 3
+        self.rounds: list[list[float]] = []  # per-round µs of the last many()
 
     def _calibrate(self, fn: Callable[[], object]) -> tuple[int, float]:
         fn()  # warm-up (caches, workspace pools, jit)
@@ -88,13 +90,13 @@ class Timer:
     def __call__(self, fn: Callable[[], object]) -> float:
         return self.many(fn)[0]
 
-    def many(self, *fns: Callable[[], object]) -> list[float]:
+    def many(self, *fns: Callable[[], object], repeats: int | None = None) -> list[float]:
         """Medians (µs per call) of several functions timed in alternating rounds, so that a
         slow drift of the machine (other tenants, clock changes) shifts all of them alike and
-        their ratios stay put."""
+        their ratios stay put. The per-round times are kept in self.rounds."""
         calibrated = [self._calibrate(fn) for fn in fns]
         slow = max(per for _, per in calibrated) >= 0.5
-        reps = self.slow_repeats if slow else self.repeats
+        reps = self.slow_repeats if slow else (repeats or self.repeats)
         times: list[list[float]] = [[] for _ in fns]
         for _ in range(reps):
             for k, (fn, (number, _)) in enumerate(zip(fns, calibrated)):
@@ -102,6 +104,7 @@ class Timer:
                 for _ in range(number):
                     fn()
                 times[k].append((time.perf_counter() - t0) / number)
+        self.rounds = [[x * 1e6 for x in t] for t in times]
         return [statistics.median(t) * 1e6 for t in times]
 
 
@@ -472,14 +475,25 @@ def bench_chain(name: str, chain: sj.Chain, q: np.ndarray, T: Timer, table: Tabl
             lambda x, t: sj.screw_derivatives(chain, x, 2, "spatial", None, t),
         ),
     ):
+        # More rounds than elsewhere: on a shared VM the second vCPU is sometimes taken by
+        # the host for seconds, and a 2-thread round then runs at a fraction of its speed.
         single, one, two = T.many(
             lambda call=call: call(q, 1),
             lambda call=call: call(Q, 1),
             lambda call=call: call(Q, 2),
+            repeats=3 if quick else 15,
         )
+        ratios = [a / b for a, b in zip(T.rounds[1], T.rounds[2])]
         one, two = one / B, two / B
         table.add(name, f"{label}, batch {B}, 1 thread, per config", one, "single call", single)
-        table.add(name, f"{label}, batch {B}, 2 threads, per config", two, "batch, 1 thread", one)
+        table.add(
+            name,
+            f"{label}, batch {B}, 2 threads, per config (2-thread speed-up per round: "
+            f"median {statistics.median(ratios):.2f}, range {min(ratios):.2f}-{max(ratios):.2f})",
+            two,
+            "batch, 1 thread",
+            one,
+        )
 
 
 def bench_rtb(T: Timer, table: Table, quick: bool):
@@ -583,6 +597,46 @@ def bench_overhead(T: Timer, table: Table):
     )
 
 
+_CEILING_LOOP = """
+import os, sys, time
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
+import numpy as np, screwjet as sj
+chain = sj.models.panda()
+Q = sj.models.PANDA_READY + np.random.default_rng(3).uniform(-0.5, 0.5, (1000, 7))
+sj.jacobian_derivative(chain, Q, 1, "spatial", None, None, 1)
+calls, t0 = 0, time.perf_counter()
+while time.perf_counter() - t0 < float(sys.argv[1]):
+    sj.jacobian_derivative(chain, Q, 1, "spatial", None, None, 1)
+    calls += 1
+print(calls / (time.perf_counter() - t0))
+"""
+
+
+def bench_machine_ceiling(table: Table, quick: bool):
+    """What two cores of this machine deliver to two independent processes (no shared memory,
+    no synchronisation) running the Panda 1-thread batch: the ceiling of any 2-thread speed-up."""
+    seconds = "0.5" if quick else "3"
+
+    def run(copies: int) -> float:
+        procs = [
+            subprocess.Popen(
+                [sys.executable, "-c", _CEILING_LOOP, seconds], stdout=subprocess.PIPE, text=True
+            )
+            for _ in range(copies)
+        ]
+        return sum(float(p.communicate()[0]) for p in procs)
+
+    one, two = run(1), run(2)  # batch calls per second, all processes together
+    table.add(
+        "Panda",
+        "machine ceiling: 2 independent processes running 1-thread batches of 1000, µs per "
+        "batch (both processes together; the ratio is the most 2 threads could gain)",
+        1e6 / two,
+        "1 process alone",
+        1e6 / one,
+    )
+
+
 def machine() -> list[str]:
     cpu = "unknown"
     try:
@@ -632,6 +686,7 @@ def main(argv=None) -> int:
     if rtb is not None:
         bench_rtb(T, table, args.quick)
     bench_overhead(T, table)
+    bench_machine_ceiling(table, args.quick)
 
     header = [*machine(), f"before: {load_before}; after: {load()}"]
     if args.markdown:

@@ -1,7 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "worker_pool.hpp"
 
+#if defined(_WIN32)
+#include <process.h>
+#define SCREWJET_GETPID() long(_getpid())
+#else
+#include <sched.h>
 #include <unistd.h>
+#define SCREWJET_GETPID() long(getpid())
+#endif
 
 #include <algorithm>
 #include <atomic>
@@ -27,15 +34,17 @@ using Clock = std::chrono::steady_clock;
 
 /// How long a worker waits, awake, for the next batch before it sleeps.
 constexpr auto kSpinBeforeSleep = std::chrono::microseconds(1000);
+/// How long the caller, its share done, waits awake for the workers before it sleeps.
+constexpr auto kCallerSpin = std::chrono::microseconds(50);
 
 class WorkerPool {
  public:
-  WorkerPool() : owner_pid_(getpid()) {}
+  WorkerPool() : owner_pid_(SCREWJET_GETPID()) {}
   // Never destroyed (see pool()): its workers may be asleep in cv_ when the process exits.
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  pid_t ownerPid() const { return owner_pid_; }
+  long ownerPid() const { return owner_pid_; }
 
   bool run(const BatchJob& job) {
     std::unique_lock<std::mutex> busy(busy_, std::try_to_lock);
@@ -56,9 +65,18 @@ class WorkerPool {
     if (sleepers_.load(std::memory_order_acquire) > 0) cv_.notify_all();
     takeChunks(0);
     // The job lives on the caller's stack: wait until every assigned worker is out of it.
-    for (long polls = 1; pending_.load(std::memory_order_acquire) != 0; ++polls) {
-      if (polls % 4096 == 0) std::this_thread::yield();  // a worker not yet scheduled
+    // Spin briefly (a worker on its last chunk), then sleep: a worker whose core the host
+    // has taken may need milliseconds, and spinning would burn this core's share meanwhile.
+    const auto deadline = Clock::now() + kCallerSpin;
+    for (int polls = 1; pending_.load(std::memory_order_acquire) != 0; ++polls) {
       SCREWJET_CPU_RELAX();
+      if (polls % 64 == 0 && Clock::now() > deadline) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        caller_waiting_ = true;
+        done_cv_.wait(lock, [&] { return pending_.load(std::memory_order_acquire) == 0; });
+        caller_waiting_ = false;
+        break;
+      }
     }
     return true;
   }
@@ -112,14 +130,19 @@ class WorkerPool {
       // Workers beyond this batch's thread count sit it out; the caller does not wait on them.
       if (participant > assigned) continue;
       takeChunks(participant);
-      pending_.fetch_sub(1, std::memory_order_acq_rel);
+      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+        std::lock_guard<std::mutex> lock(mutex_);  // the caller may be asleep in done_cv_
+        if (caller_waiting_) done_cv_.notify_one();
+      }
     }
   }
 
-  const pid_t owner_pid_;
+  const long owner_pid_;
   std::mutex busy_;  // held by the one caller whose batch the pool runs
   std::mutex mutex_;
-  std::condition_variable cv_;
+  std::condition_variable cv_;       // workers wait here for a batch
+  std::condition_variable done_cv_;  // the caller waits here for the last worker
+  bool caller_waiting_ = false;      // under mutex_
   std::atomic<std::uint64_t> generation_{0};
   std::atomic<int> sleepers_{0};
   int assigned_ = 0;  // workers 1..assigned_ take part in the current batch (under mutex_)
@@ -136,15 +159,25 @@ WorkerPool* pool() {
   static std::mutex guard;
   static WorkerPool* current = nullptr;
   std::lock_guard<std::mutex> lock(guard);
-  if (current == nullptr || current->ownerPid() != getpid()) current = new WorkerPool();
+  if (current == nullptr || current->ownerPid() != SCREWJET_GETPID()) current = new WorkerPool();
   return current;
+}
+
+// Cores this process may run on (its affinity mask, which containers narrow), else the
+// machine's count; 0 when unknown.
+unsigned usableCores() {
+#if defined(__linux__)
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof(set), &set) == 0) return unsigned(CPU_COUNT(&set));
+#endif
+  return std::thread::hardware_concurrency();
 }
 
 }  // namespace
 
 bool runOnPool(const BatchJob& job) {
   if (job.threads < 2) return false;
-  const unsigned cores = std::thread::hardware_concurrency();
+  static const unsigned cores = usableCores();
   if (cores != 0 && unsigned(job.threads) > cores) return false;  // oversubscribed: no spinning
   return pool()->run(job);
 }
