@@ -61,10 +61,15 @@ struct DenseLayout {
   int active = 0, n = 0, v = 0;
   std::int64_t columns = 0;          ///< m, columns of the compact block
   std::vector<std::int32_t> source;  ///< n^(v+1) entries: a column, or -1 for a zero
+  /// When at most half of the positions are nonzero (spatial and body: most of the tensor is
+  /// structurally zero, 82% at order 3 on 7 joints): the nonzero positions and their columns,
+  /// so that write() clears the tensor with wide stores and copies only these.
+  bool sparse = false;
+  std::vector<std::int32_t> nonzero_positions, nonzero_columns;
 
-  /// Bytes the table of (n, v) needs, without building it (saturating).
+  /// Bytes the tables of (n, v) need at most, without building them (saturating).
   static long double estimateBytes(int n, int v) {
-    return (long double)denseScalarCount(n, v) / 6 * sizeof(std::int32_t);
+    return (long double)denseScalarCount(n, v) / 6 * sizeof(std::int32_t) * 2;
   }
 
   /// \throws std::invalid_argument for an order outside 1..kMaxOrder, active outside 1..n,
@@ -94,6 +99,18 @@ struct DenseLayout {
         source[offset] = std::int32_t(c);
       } while (std::next_permutation(perm.begin(), perm.begin() + v));
     });
+    const std::size_t nonzeros = std::size_t(
+        std::count_if(source.begin(), source.end(), [](std::int32_t c) { return c >= 0; }));
+    sparse = 2 * nonzeros <= slice;
+    if (sparse) {
+      nonzero_positions.reserve(nonzeros);
+      nonzero_columns.reserve(nonzeros);
+      for (std::size_t p = 0; p < slice; ++p) {
+        if (source[p] < 0) continue;
+        nonzero_positions.push_back(std::int32_t(p));
+        nonzero_columns.push_back(source[p]);
+      }
+    }
   }
 
   /// Writes the dense tensor (6 n^(v+1) scalars at out) of a compact block of this layout
@@ -105,6 +122,18 @@ struct DenseLayout {
     const std::size_t slice = source.size();
     const std::int32_t* from = source.data();
     const S* src = block.derived().data();
+    if (sparse) {  // clear, then copy the few nonzeros (2-3x faster than the full gather)
+      std::fill(out, out + 6 * slice, S(0));
+      const std::size_t m = nonzero_positions.size();
+      for (std::size_t k = 0; k < m; ++k) {
+        const std::size_t p = std::size_t(nonzero_positions[k]);
+        const std::int64_t c = nonzero_columns[k];
+        for (int comp = 0; comp < 6; ++comp) {
+          out[std::size_t(comp) * slice + p] = src[std::int64_t(comp) * columns + c];
+        }
+      }
+      return;
+    }
     for (std::size_t p = 0; p < slice; ++p) {  // one pass: the table is read once
       const std::int32_t c = from[p];
       if (c < 0) {
