@@ -17,7 +17,6 @@
 #include <mutex>
 #include <system_error>
 #include <thread>
-#include <vector>
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -83,17 +82,17 @@ class WorkerPool {
 
  private:
   bool ensureWorkers(int count) {
-    while (int(threads_.size()) < count) {
-      const int index = int(threads_.size()) + 1;  // participant number
+    while (started_ < count) {
+      const int index = started_ + 1;  // participant number
       // The worker waits for the generation after this one (the batch about to be posted);
       // reading it in the new thread could already see that batch and miss it.
       const std::uint64_t seen = generation_.load(std::memory_order_acquire);
       try {
-        threads_.emplace_back([this, index, seen] { loop(index, seen); });
+        std::thread([this, index, seen] { loop(index, seen); }).detach();
       } catch (const std::system_error&) {
         return false;
       }
-      threads_.back().detach();
+      ++started_;
     }
     return true;
   }
@@ -146,7 +145,7 @@ class WorkerPool {
   std::atomic<std::uint64_t> generation_{0};
   std::atomic<int> sleepers_{0};
   int assigned_ = 0;  // workers 1..assigned_ take part in the current batch (under mutex_)
-  std::vector<std::thread> threads_;  // detached; kept for their count
+  int started_ = 0;  // workers running (detached), participants 1..started_ (under busy_)
   BatchJob job_{};
   std::int64_t chunk_ = 1;
   alignas(64) std::atomic<std::int64_t> next_{0};
