@@ -6,6 +6,10 @@
 //   JointScrews/<chain>/<frame>                 computeJointScrews(chain, data, q)
 //   FillBlock/<chain>/order:<v>                 setConstant on a spatial block of order v: the
 //                                               store-bandwidth floor of that block
+//   DenseBatch/<chain>/<frame>/order:<v>        per configuration of a batch of 1000: the
+//                                               derivatives and their dense export into one
+//                                               reused array (the C++ part of a Python batch
+//                                               of jacobian_derivative)
 // Counters of ScrewDerivatives:
 //   entries       distinct entries of order v (the requested block)
 //   all_entries   distinct entries of orders 1..v, all computed (order v needs v - 1)
@@ -19,6 +23,7 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "bench_models.hpp"
 
@@ -86,6 +91,28 @@ void bmJointScrews(benchmark::State& state, const Model* m, Frame frame) {
   state.counters["n"] = chain.dof();
 }
 
+void bmDenseBatch(benchmark::State& state, const Model* m, Frame frame, int order) {
+  const Chain& chain = m->chain;
+  const int n = chain.dof(), count = 1000;
+  Data data(chain, order, frame);
+  const DenseLayout layout(frame, n, n, order);
+  const std::size_t per = denseScalarCount(n, order);
+  std::vector<double> out(per * std::size_t(count));
+  Eigen::MatrixXd qs(n, count);
+  for (int b = 0; b < count; ++b) qs.col(b) = screwjet_bench::randomConfiguration(n, 100 + b);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto _ : state) {
+    for (int b = 0; b < count; ++b) {
+      computeScrewDerivatives(chain, data, qs.col(b), order);
+      layout.write(data.derivatives[std::size_t(order)], out.data() + per * std::size_t(b));
+    }
+    benchmark::DoNotOptimize(out.data());
+    benchmark::ClobberMemory();
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  state.counters["ns_per_config"] = s * 1e9 / (double(state.iterations()) * count);
+}
+
 }  // namespace
 
 // The memory-bandwidth floor of an order-v block: filling a block of the same size (no
@@ -133,6 +160,12 @@ int main(int argc, char** argv) {
     for (int v = 3; v <= 4; ++v) {
       benchmark::RegisterBenchmark(("FillBlock/" + m.name + "/order:" + std::to_string(v)).c_str(),
                                    bmFillBlock, &m, v);
+    }
+  }
+  for (const Model& m : all) {
+    for (Frame f : frames) {
+      benchmark::RegisterBenchmark(("DenseBatch/" + m.name + "/" + name(f) + "/order:1").c_str(),
+                                   bmDenseBatch, &m, f, 1);
     }
   }
   benchmark::Initialize(&argc, argv);

@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// se(3)/SE(3) primitives (core/se3.hpp): hat/vee, Lie bracket identities, Ad, inverse, exp.
+// se(3)/SE(3) primitives (core/se3.hpp): hat/vee, Lie bracket identities, Ad, inverse, exp;
+// the shaped rotation product (core/rotation_shape.hpp).
 #include <cmath>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "test_utils.hpp"
 
@@ -217,6 +220,38 @@ TEST(Se3, JointScrewConstructors) {
   EXPECT_MATRIX_NEAR(screwjet::helicalScrew<double>(w, p, 0.5), hx, 0.0);
   // The pitch of a helical screw is w . v
   EXPECT_DOUBLE_EQ(hx.head<3>().dot(hx.tail<3>()), 0.5);
+}
+
+// Forward kinematics multiplies by the joint offsets skipping their exact zeros
+// (core/rotation_shape.hpp): the shape must be read right and the product must be the full
+// product to the last bit.
+TEST(Se3, ShapedRotationProductIsTheFullProduct) {
+  using screwjet::RotationShape;
+  std::mt19937 rng(11);
+  auto aboutX = [](double a) {
+    Mat3 R;
+    R << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a);
+    return R;
+  };
+  Mat3 nearly_about_x = aboutX(0.3);
+  nearly_about_x(0, 1) = 1e-300;  // not an exact zero: must not be skipped
+  const std::vector<std::pair<Mat3, RotationShape>> cases = {
+      {Mat3::Identity(), RotationShape::Identity},
+      {aboutX(M_PI / 2), RotationShape::AboutX},  // cos(pi/2) = 6e-17, as DH tables give
+      {aboutX(-1.1), RotationShape::AboutX},
+      {nearly_about_x, RotationShape::General},
+      {randomSE3(rng).R, RotationShape::General},
+  };
+  for (const auto& [B, shape] : cases) {
+    EXPECT_EQ(screwjet::internal::rotationShape(B), shape) << B;
+    for (int t = 0; t < kTrials; ++t) {
+      const Mat3 A = randomSE3(rng).R;
+      Mat3 out = Mat3::Constant(std::nan(""));
+      screwjet::internal::multiplyByShaped(out, A, B, shape);
+      const Mat3 full = A * B;
+      EXPECT_TRUE((out.array() == full.array()).all()) << out - full;
+    }
+  }
 }
 
 }  // namespace

@@ -25,7 +25,7 @@ void jointPosesKernel(const ChainTpl<S>& chain,
       K = B;
     } else {  // K = K_{r-1} B in place, without a temporary pose
       const SE3Tpl<S>& P = data.joint_poses[std::size_t(r) - 1];
-      K.R.noalias() = P.R * B.R;
+      multiplyByShaped(K.R, P.R, B.R, chain.offsetShape(r));
       K.p.noalias() = P.R * B.p;
       K.p += P.p;
     }

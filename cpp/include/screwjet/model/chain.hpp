@@ -10,6 +10,7 @@
 
 #include "screwjet/core/errors.hpp"
 #include "screwjet/core/joint.hpp"
+#include "screwjet/core/rotation_shape.hpp"
 #include "screwjet/core/se3.hpp"
 #include "screwjet/core/types.hpp"
 
@@ -161,6 +162,8 @@ class ChainTpl {
   const SE3& jointOffset(int r) const { return Bj_.at(std::size_t(r)); }
   /// G_{n-1}^-1 T: the tip relative to the last joint frame.
   const SE3& tipFromJointFrame() const { return tip_j_; }
+  /// Which exact zeros jointOffset(r).R has (forward kinematics skips their products).
+  RotationShape offsetShape(int r) const { return offset_shapes_[std::size_t(r)]; }
 
  private:
   ChainTpl() = default;
@@ -207,6 +210,7 @@ class ChainTpl {
     const int n = dof();
     G_.resize(std::size_t(n));
     Bj_.resize(std::size_t(n));
+    offset_shapes_.resize(std::size_t(n));
     for (int r = 0; r < n; ++r) {
       const Vector3<Scalar> w = X_.col(r).template head<3>();
       const Vector3<Scalar> v = X_.col(r).template tail<3>();
@@ -219,6 +223,7 @@ class ChainTpl {
     for (int r = 0; r < n; ++r) {
       const SE3 previous = r == 0 ? SE3() : G_[std::size_t(r) - 1].inverse();
       Bj_[std::size_t(r)] = previous * B_[std::size_t(r)] * G_[std::size_t(r)];
+      offset_shapes_[std::size_t(r)] = internal::rotationShape(Bj_[std::size_t(r)].R);
     }
     tip_j_ = G_.back().inverse() * tip_;
   }
@@ -226,6 +231,7 @@ class ChainTpl {
   Matrix6X<Scalar> X_, Y_;
   std::vector<SE3> B_, A_;
   std::vector<SE3> G_, Bj_;  // joint frames and the offsets between them
+  std::vector<RotationShape> offset_shapes_;
   SE3 tip_, home_, tip_j_;
   std::vector<JointType> types_;
   std::vector<Scalar> pitches_;
