@@ -48,6 +48,25 @@ std::vector<py::ssize_t> withBatch(py::ssize_t batch, std::vector<py::ssize_t> t
 using VecMap = Eigen::Map<const Eigen::VectorXd>;
 using RowMap = Eigen::Map<RowMatrixX<double>>;
 
+/// One result of shape {rows} or {rows, cols} per configuration, with the batch axis in
+/// front for a batch: compute(d, b) runs the algorithm on configuration b and returns the
+/// Eigen vector or matrix in d that holds its result.
+template <typename Compute>
+py::array_t<double> perConfiguration(const PyDynamicModel& dm, const Configurations& q,
+                                     const std::vector<py::ssize_t>& shape, int num_threads,
+                                     Compute&& compute) {
+  py::array_t<double> out = emptyArray(withBatch(q.batch, shape));
+  const py::ssize_t rows = shape[0], cols = shape.size() > 1 ? shape[1] : 1;
+  double* o = out.mutable_data();
+  runBatch<DynamicsData>(dm.chain, kTimeKey, 0, -1, q.count(), checkThreads(num_threads),
+                         [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
+                           for (py::ssize_t b = b0; b < b1; ++b) {
+                             RowMap(o + b * rows * cols, rows, cols) = compute(d, b);
+                           }
+                         });
+  return out;
+}
+
 CoriolisForm parseForm(const py::handle& obj) {
   if (PyUnicode_Check(obj.ptr())) {
     std::string s = obj.cast<std::string>();
@@ -172,16 +191,11 @@ Immutable; may be shared by threads. Workspaces are pooled per model.)doc")
       [](const PyDynamicModel& dm, const py::object& q_obj, int num_threads) {
         const int n = dm.model.dof();
         const Configurations q = asConfigurations(q_obj, n);
-        py::array_t<double> out = emptyArray(withBatch(q.batch, {n, n}));
-        double* o = out.mutable_data();
-        runBatch<DynamicsData>(dm.chain, kTimeKey, 0, -1, q.count(), checkThreads(num_threads),
-                               [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
-          for (py::ssize_t b = b0; b < b1; ++b) {
-            computeMassMatrix(dm.model, d, VecMap(q.row(b), n));
-            RowMap(o + b * n * n, n, n) = d.mass;
-          }
+        return perConfiguration(dm, q, {n, n}, num_threads,
+                                [&](DynamicsData& d, py::ssize_t b) -> const auto& {
+          computeMassMatrix(dm.model, d, VecMap(q.row(b), n));
+          return d.mass;
         });
-        return out;
       },
       py::arg("model"), py::arg("q"), py::arg("num_threads") = 1,
       R"doc(Joint-space mass (inertia) matrix M(q) = sum_r J_r^T M_r J_r (MATH.md §7.5).
@@ -205,16 +219,11 @@ M_ij = S_i^T Ic_j S_j (i <= j), in O(n^2) (Pinocchio's crba).)doc");
         const Configurations q = asConfigurations(q_obj, n);
         const Configurations qd = alike(qd_obj, q, n, "qd", "q");
         const CoriolisForm form = parseForm(form_obj);
-        py::array_t<double> out = emptyArray(withBatch(q.batch, {n, n}));
-        double* o = out.mutable_data();
-        runBatch<DynamicsData>(dm.chain, kTimeKey, 0, -1, q.count(), checkThreads(num_threads),
-                               [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
-          for (py::ssize_t b = b0; b < b1; ++b) {
-            computeCoriolisMatrix(dm.model, d, VecMap(q.row(b), n), VecMap(qd.row(b), n), form);
-            RowMap(o + b * n * n, n, n) = d.coriolis;
-          }
+        return perConfiguration(dm, q, {n, n}, num_threads,
+                                [&](DynamicsData& d, py::ssize_t b) -> const auto& {
+          computeCoriolisMatrix(dm.model, d, VecMap(q.row(b), n), VecMap(qd.row(b), n), form);
+          return d.coriolis;
         });
-        return out;
       },
       py::arg("model"), py::arg("q"), py::arg("qd"), py::arg("form") = "lie", py::arg("num_threads") = 1,
       R"doc(Coriolis/centrifugal matrix C(q, q'): the motion equations are M q'' + C q' + g = tau.
@@ -242,16 +251,11 @@ over the bodies in the spatial frame (see dynamics.hpp).)doc");
       [](const PyDynamicModel& dm, const py::object& q_obj, int num_threads) {
         const int n = dm.model.dof();
         const Configurations q = asConfigurations(q_obj, n);
-        py::array_t<double> out = emptyArray(withBatch(q.batch, {n}));
-        double* o = out.mutable_data();
-        runBatch<DynamicsData>(dm.chain, kTimeKey, 0, -1, q.count(), checkThreads(num_threads),
-                               [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
-          for (py::ssize_t b = b0; b < b1; ++b) {
-            computeGravityTorques(dm.model, d, VecMap(q.row(b), n));
-            Eigen::Map<Eigen::VectorXd>(o + b * n, n) = d.gravity_torques;
-          }
+        return perConfiguration(dm, q, {n}, num_threads,
+                                [&](DynamicsData& d, py::ssize_t b) -> const auto& {
+          computeGravityTorques(dm.model, d, VecMap(q.row(b), n));
+          return d.gravity_torques;
         });
-        return out;
       },
       py::arg("model"), py::arg("q"), py::arg("num_threads") = 1,
       R"doc(Gravity torques g(q) = dU/dq, U the potential energy -sum_r m_r gravity . c_r(q).
@@ -274,17 +278,12 @@ computeGeneralizedGravity).)doc");
         const Configurations q = asConfigurations(q_obj, n);
         const Configurations qd = alike(qd_obj, q, n, "qd", "q");
         const Configurations qdd = alike(qdd_obj, q, n, "qdd", "q");
-        py::array_t<double> out = emptyArray(withBatch(q.batch, {n}));
-        double* o = out.mutable_data();
-        runBatch<DynamicsData>(dm.chain, kTimeKey, 0, -1, q.count(), checkThreads(num_threads),
-                               [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
-          for (py::ssize_t b = b0; b < b1; ++b) {
-            computeInverseDynamics(dm.model, d, VecMap(q.row(b), n), VecMap(qd.row(b), n),
-                                   VecMap(qdd.row(b), n));
-            Eigen::Map<Eigen::VectorXd>(o + b * n, n) = d.tau;
-          }
+        return perConfiguration(dm, q, {n}, num_threads,
+                                [&](DynamicsData& d, py::ssize_t b) -> const auto& {
+          computeInverseDynamics(dm.model, d, VecMap(q.row(b), n), VecMap(qd.row(b), n),
+                                 VecMap(qdd.row(b), n));
+          return d.tau;
         });
-        return out;
       },
       py::arg("model"), py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("num_threads") = 1,
       R"doc(Inverse dynamics tau = M(q) q'' + C(q, q') q' + g(q), recursive Newton-Euler in O(n).
@@ -309,17 +308,12 @@ Pinocchio's rnea).)doc");
         const Configurations q = asConfigurations(q_obj, n);
         const Configurations qd = alike(qd_obj, q, n, "qd", "q");
         const Configurations tau = alike(tau_obj, q, n, "tau", "q");
-        py::array_t<double> out = emptyArray(withBatch(q.batch, {n}));
-        double* o = out.mutable_data();
-        runBatch<DynamicsData>(dm.chain, kTimeKey, 0, -1, q.count(), checkThreads(num_threads),
-                               [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
-          for (py::ssize_t b = b0; b < b1; ++b) {
-            computeForwardDynamics(dm.model, d, VecMap(q.row(b), n), VecMap(qd.row(b), n),
-                                   VecMap(tau.row(b), n));
-            Eigen::Map<Eigen::VectorXd>(o + b * n, n) = d.qdd;
-          }
+        return perConfiguration(dm, q, {n}, num_threads,
+                                [&](DynamicsData& d, py::ssize_t b) -> const auto& {
+          computeForwardDynamics(dm.model, d, VecMap(q.row(b), n), VecMap(qd.row(b), n),
+                                 VecMap(tau.row(b), n));
+          return d.qdd;
         });
-        return out;
       },
       py::arg("model"), py::arg("q"), py::arg("qd"), py::arg("tau"), py::arg("num_threads") = 1,
       R"doc(Forward dynamics q'' = M(q)^-1 (tau - C(q, q') q' - g(q)).

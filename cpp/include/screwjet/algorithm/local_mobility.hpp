@@ -201,6 +201,19 @@ Eigen::Matrix<S, Eigen::Dynamic, 1> affineSolve(Rnew&& r_new, Eigen::Index d1) {
   return leastSquares<S>(L, Vec(-r0));
 }
 
+/// The residual of the next order as a function of its free parameters z, those of the
+/// earlier orders held at zs (the function refers to ctx, e and zs: use it at once).
+template <typename S>
+auto newestResidual(LoopContext<S>& ctx, const Eigen::Matrix<S, Eigen::Dynamic, 1>& e,
+                    const std::vector<Eigen::Matrix<S, Eigen::Dynamic, 1>>& zs) {
+  using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+  return [&ctx, &e, &zs](const Vec& z) {
+    std::vector<Vec> all = zs;
+    all.push_back(z);
+    return Vec(ctx.residuals(e, all).back());
+  };
+}
+
 /// Relative residual of every order 2..order along q' = e (|e| = 1) after solving for the
 /// free parameters z_m; stops at the first order that fails (the map then ends there).
 template <typename S>
@@ -212,11 +225,7 @@ std::map<int, S> extendLine(LoopContext<S>& ctx, const Eigen::Matrix<S, Eigen::D
   if (!(out[2] <= ctx.tol())) return out;
   std::vector<Vec> zs;
   for (int k = 3; k <= order; ++k) {
-    auto r_new = [&](const Vec& z) {
-      std::vector<Vec> all = zs;
-      all.push_back(z);
-      return Vec(ctx.residuals(e, all).back());
-    };
+    const auto r_new = newestResidual(ctx, e, zs);
     const Vec z = affineSolve<S>(r_new, d1);
     const S rk = r_new(z).norm();
     if (rk <= ctx.tol()) {
@@ -253,11 +262,7 @@ Eigen::Matrix<S, Eigen::Dynamic, 1> sequentialResiduals(LoopContext<S>& ctx,
   using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
   std::vector<Vec> zs;
   for (int k = 3; k <= order; ++k) {
-    auto r_new = [&](const Vec& z) {
-      std::vector<Vec> all = zs;
-      all.push_back(z);
-      return Vec(ctx.residuals(e, all).back());
-    };
+    const auto r_new = newestResidual(ctx, e, zs);
     zs.push_back(affineSolve<S>(r_new, ctx.d1()));
   }
   return concatenate<S>(ctx.residuals(e, zs));
