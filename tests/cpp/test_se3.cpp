@@ -223,8 +223,8 @@ TEST(Se3, JointScrewConstructors) {
 }
 
 // Forward kinematics multiplies by the joint offsets skipping their exact zeros
-// (core/rotation_shape.hpp): the shape must be read right and the product must be the full
-// product to the last bit.
+// (core/rotation_shape.hpp): the shape must be read right and the product must equal the
+// full product exactly.
 TEST(Se3, ShapedRotationProductIsTheFullProduct) {
   using screwjet::RotationShape;
   std::mt19937 rng(11);

@@ -22,7 +22,7 @@ RotationShape rotationShape(const Matrix3<S>& R) {
 }
 
 /// out = A B for B of the given shape. The sums are the full product's with its terms
-/// 0 * x left out, so the result is the same to the last bit.
+/// 0 * x left out, so the values are the same (a zero result may keep the sign of A's -0).
 template <typename S>
 void multiplyByShaped(Matrix3<S>& out, const Matrix3<S>& A, const Matrix3<S>& B,
                       RotationShape shape) {

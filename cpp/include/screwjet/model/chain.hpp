@@ -8,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include "screwjet/config.hpp"
 #include "screwjet/core/errors.hpp"
 #include "screwjet/core/joint.hpp"
 #include "screwjet/core/rotation_shape.hpp"
@@ -163,7 +164,10 @@ class ChainTpl {
   /// G_{n-1}^-1 T: the tip relative to the last joint frame.
   const SE3& tipFromJointFrame() const { return tip_j_; }
   /// Which exact zeros jointOffset(r).R has (forward kinematics skips their products).
-  RotationShape offsetShape(int r) const { return offset_shapes_[std::size_t(r)]; }
+  RotationShape offsetShape(int r) const {
+    SCREWJET_ASSERT(r >= 0 && std::size_t(r) < offset_shapes_.size());
+    return offset_shapes_[std::size_t(r)];
+  }
 
  private:
   ChainTpl() = default;
