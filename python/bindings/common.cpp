@@ -2,6 +2,7 @@
 // Argument parsing and the workspace pool shared by all bindings.
 #include "common.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <limits>
@@ -49,6 +50,42 @@ std::string shapeOf(const py::array& a) {
   if (a.ndim() == 1) os << ",";
   os << ")";
   return os.str();
+}
+
+py::array_t<double> outputArray(const py::object& out, const std::vector<py::ssize_t>& shape,
+                                const py::array& input) {
+  if (out.is_none()) return emptyArray(shape);
+  std::ostringstream want;
+  want << "(";
+  for (std::size_t k = 0; k < shape.size(); ++k) want << (k ? ", " : "") << shape[k];
+  want << (shape.size() == 1 ? ",)" : ")");
+  const auto& api = py::detail::npy_api::get();
+  if (!api.PyArray_Check_(out.ptr())) {
+    throw py::value_error("out: expected a numpy float64 array of shape " + want.str() + ", got " +
+                          std::string(py::str(py::type::of(out).attr("__name__"))));
+  }
+  const py::array a = py::reinterpret_borrow<py::array>(out);
+  const bool right_shape =
+      a.ndim() == py::ssize_t(shape.size()) && std::equal(shape.begin(), shape.end(), a.shape());
+  const bool float64 = a.dtype().is(py::dtype::of<double>());
+  using api_flags = py::detail::npy_api;
+  const int flags = py::detail::array_proxy(a.ptr())->flags;
+  std::string problem;
+  if (!(flags & api_flags::NPY_ARRAY_C_CONTIGUOUS_)) problem += ", not C-contiguous";
+  if (!(flags & api_flags::NPY_ARRAY_ALIGNED_)) problem += ", not aligned";
+  if (!(flags & api_flags::NPY_ARRAY_WRITEABLE_)) problem += ", read-only";
+  if (!right_shape || !float64 || !problem.empty()) {
+    throw py::value_error("out: expected a writeable C-contiguous float64 array of shape " +
+                          want.str() + ", got a " + std::string(py::str(a.dtype())) +
+                          " array of shape " + shapeOf(a) + problem);
+  }
+  // The inputs are read configuration by configuration while results are written.
+  const char* o0 = static_cast<const char*>(a.data());
+  const char* i0 = static_cast<const char*>(input.data());
+  if (o0 < i0 + input.nbytes() && i0 < o0 + a.nbytes()) {
+    throw py::value_error("out: its memory overlaps the input q; pass a separate array");
+  }
+  return py::reinterpret_borrow<py::array_t<double>>(out);
 }
 
 Array asArray(const py::handle& obj, const char* name) {

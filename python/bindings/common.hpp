@@ -45,6 +45,12 @@ Array asArray(const py::handle& obj, const char* name);
 /// "(6, 7)"-style text of an array's shape, for error messages.
 std::string shapeOf(const py::array& a);
 
+/// The array a call writes its result into: a new one of `shape` when out is None, else the
+/// caller's `out=`, which must be a writeable, aligned, C-contiguous float64 ndarray of
+/// exactly that shape whose memory does not overlap `input` (ValueError otherwise).
+py::array_t<double> outputArray(const py::object& out, const std::vector<py::ssize_t>& shape,
+                                const py::array& input);
+
 /// Throws ValueError unless every entry is finite.
 void requireFinite(const Array& a, const char* name);
 

@@ -28,10 +28,12 @@ std::string denseShapeText(py::ssize_t batch, int n, int order) {
   return os.str();
 }
 
-// Shape (B?, 6, n, ..., n) after checking its size against the limit, before allocating.
+// Shape (B?, 6, n, ..., n) after checking its size against the limit, before allocating
+// (no check for a caller's own out= array: nothing is allocated then).
 std::vector<py::ssize_t> denseShape(py::ssize_t batch, int n, int order, std::int64_t entries,
-                                    const py::object& max_bytes) {
-  const std::size_t limit = parseMaxBytes(max_bytes);
+                                    const py::object& max_bytes, bool allocates = true) {
+  const std::size_t limit =
+      allocates ? parseMaxBytes(max_bytes) : std::numeric_limits<std::size_t>::max();
   const long double bytes = (long double)denseScalarCount(n, order) * sizeof(double) *
                             (long double)(batch >= 0 ? std::max<py::ssize_t>(batch, 1) : 1);
   if (bytes > (long double)limit) {
@@ -212,7 +214,8 @@ ValueError
   m.def(
       "jacobian_derivative",
       [](const PyChain& c, const py::object& q_obj, int order, const py::object& frame_obj,
-         const py::object& body_obj, const py::object& max_bytes, int num_threads) {
+         const py::object& body_obj, const py::object& max_bytes, int num_threads,
+         const py::object& out_obj) {
         const int n = c.chain().dof();
         checkOrder(order);
         const Configurations q = asConfigurations(q_obj, n);
@@ -220,10 +223,10 @@ ValueError
         const int body = parseBody(body_obj, n);
         const int active = body < 0 ? n : body + 1;
         // The dense size first (its error points to the compact form), then the workspaces.
-        const std::vector<py::ssize_t> shape =
-            denseShape(q.batch, n, order, internal::entryCount(active, order, frame), max_bytes);
+        const std::vector<py::ssize_t> shape = denseShape(
+            q.batch, n, order, internal::entryCount(active, order, frame), max_bytes, out_obj.is_none());
         checkWorkspace(active, order, frame, 0, batchThreads(q.count(), checkThreads(num_threads)));
-        py::array_t<double> out = emptyArray(shape);
+        py::array_t<double> out = outputArray(out_obj, shape, q.array);
         const std::size_t per = denseScalarCount(n, order);
         double* o = out.mutable_data();
         const auto layout = c.denseLayouts()->get(frame, order, body);
@@ -235,11 +238,15 @@ ValueError
       },
       py::arg("chain"), py::arg("q"), py::arg("order"), py::arg("frame") = "spatial",
       py::arg("body") = py::none(), py::arg("max_bytes") = py::none(), py::arg("num_threads") = 1,
+      py::arg("out") = py::none(),
       R"doc(Dense derivative of the Jacobian: screw_derivatives(...).dense() in one call.
 
 Returns D of shape (6, n, n, ..., n) (order trailing n-axes; (B, ...) for a batch) with
 D[:, i, a_1, ..., a_v] = d^v X_i / dq_a1 ... dq_av. Order 1 is the kinematic Hessian:
-D[:, i, j] = d J[:, i] / dq_j. Raises ValueError above max_bytes (default: the memory limit).)doc");
+D[:, i, j] = d J[:, i] / dq_j. Raises ValueError above max_bytes (default: the memory limit).
+out: an array of exactly that shape (writeable, C-contiguous float64, not overlapping q) to
+write D into and return instead of a new one; max_bytes does not apply to it. Reusing it
+across calls spares the page faults of a fresh large array.)doc");
 
   m.def(
       "entry_count",

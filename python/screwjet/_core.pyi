@@ -589,13 +589,16 @@ def jacobian(chain: Chain, q: typing.Any, frame: typing.Any = 'spatial', body: t
     -------
     (6, n) or (B, 6, n) array (new), rows (w, v): the twist of the target is J @ q'.
     """
-def jacobian_derivative(chain: Chain, q: typing.Any, order: typing.SupportsInt | typing.SupportsIndex, frame: typing.Any = 'spatial', body: typing.Any = None, max_bytes: typing.Any = None, num_threads: typing.SupportsInt | typing.SupportsIndex = 1) -> numpy.typing.NDArray[numpy.float64]:
+def jacobian_derivative(chain: Chain, q: typing.Any, order: typing.SupportsInt | typing.SupportsIndex, frame: typing.Any = 'spatial', body: typing.Any = None, max_bytes: typing.Any = None, num_threads: typing.SupportsInt | typing.SupportsIndex = 1, out: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
     """
     Dense derivative of the Jacobian: screw_derivatives(...).dense() in one call.
     
     Returns D of shape (6, n, n, ..., n) (order trailing n-axes; (B, ...) for a batch) with
     D[:, i, a_1, ..., a_v] = d^v X_i / dq_a1 ... dq_av. Order 1 is the kinematic Hessian:
     D[:, i, j] = d J[:, i] / dq_j. Raises ValueError above max_bytes (default: the memory limit).
+    out: an array of exactly that shape (writeable, C-contiguous float64, not overlapping q) to
+    write D into and return instead of a new one; max_bytes does not apply to it. Reusing it
+    across calls spares the page faults of a fresh large array.
     """
 def jacobian_time_derivatives(chain: Chain, qs: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, num_threads: typing.SupportsInt | typing.SupportsIndex = 1) -> numpy.typing.NDArray[numpy.float64]:
     """
