@@ -43,25 +43,26 @@ Frame parseFrame(const py::handle& frame) {
   }
 }
 
-std::string shapeOf(const py::array& a) {
+namespace {
+std::string shapeText(const py::ssize_t* dims, py::ssize_t ndim) {
   std::ostringstream os;
   os << "(";
-  for (py::ssize_t k = 0; k < a.ndim(); ++k) os << (k ? ", " : "") << a.shape(k);
-  if (a.ndim() == 1) os << ",";
+  for (py::ssize_t k = 0; k < ndim; ++k) os << (k ? ", " : "") << dims[k];
+  if (ndim == 1) os << ",";
   os << ")";
   return os.str();
 }
+}  // namespace
+
+std::string shapeOf(const py::array& a) { return shapeText(a.shape(), a.ndim()); }
 
 py::array_t<double> outputArray(const py::object& out, const std::vector<py::ssize_t>& shape,
                                 const py::array& input) {
   if (out.is_none()) return emptyArray(shape);
-  std::ostringstream want;
-  want << "(";
-  for (std::size_t k = 0; k < shape.size(); ++k) want << (k ? ", " : "") << shape[k];
-  want << (shape.size() == 1 ? ",)" : ")");
+  auto want = [&] { return shapeText(shape.data(), py::ssize_t(shape.size())); };  // errors only
   const auto& api = py::detail::npy_api::get();
   if (!api.PyArray_Check_(out.ptr())) {
-    throw py::value_error("out: expected a numpy float64 array of shape " + want.str() + ", got " +
+    throw py::value_error("out: expected a numpy float64 array of shape " + want() + ", got " +
                           std::string(py::str(py::type::of(out).attr("__name__"))));
   }
   const py::array a = py::reinterpret_borrow<py::array>(out);
@@ -76,7 +77,7 @@ py::array_t<double> outputArray(const py::object& out, const std::vector<py::ssi
   if (!(flags & api_flags::NPY_ARRAY_WRITEABLE_)) problem += ", read-only";
   if (!right_shape || !float64 || !problem.empty()) {
     throw py::value_error("out: expected a writeable C-contiguous float64 array of shape " +
-                          want.str() + ", got a " + std::string(py::str(a.dtype())) +
+                          want() + ", got a " + std::string(py::str(a.dtype())) +
                           " array of shape " + shapeOf(a) + problem);
   }
   // The inputs are read configuration by configuration while results are written.

@@ -6,8 +6,8 @@
 
 namespace screwjet {
 
-/// Identity: R = I exactly. AboutX: first row and column are (1, 0, 0) exactly (DH offsets,
-/// axis-aligned URDF joints). General: anything else.
+/// Identity: R = I exactly. AboutX: first row and column are (1, 0, 0) exactly (the offsets
+/// of DH rows without a joint-angle offset). General: anything else.
 enum class RotationShape { Identity, AboutX, General };
 
 namespace internal {
