@@ -10,40 +10,50 @@ namespace screwjet {
 
 namespace internal {
 
-// Joint frames K_r = C_r G_r: K_r = K_{r-1} (G_{r-1}^-1 B_r G_r) Z_r(q_r), with Z_r a rotation
+// Joint frames K_r = C_r G_r: K_r = K_p (G_p^-1 B_r G_r) Z_r(q_r), p = parent(r) (r - 1 on a
+// chain, any earlier joint on a tree), with Z_r a rotation
 // about z (plus h q along z for a helical joint) or a translation along z. In joint frame r the
 // spatial screw is read off directly: S_r = Ad(K_r) (e_z, h e_z) = (z_r, p_r x z_r + h z_r).
-template <typename S>
-void jointPosesKernel(const ChainTpl<S>& chain,
-                      DataTpl<S>& data,
-                      const Eigen::Ref<const VectorX<S>>& q) {
-  const int n = chain.dof();
+template <typename Model, typename S>
+void jointPosesLoop(const Model& model,
+                    std::vector<SE3Tpl<S>>& joint_poses,
+                    Matrix6X<S>& spatial_screws,
+                    const Eigen::Ref<const VectorX<S>>& q) {
+  const int n = model.dof();
   for (int r = 0; r < n; ++r) {
-    SE3Tpl<S>& K = data.joint_poses[std::size_t(r)];
-    const SE3Tpl<S>& B = chain.jointOffset(r);
-    if (r == 0) {
+    SE3Tpl<S>& K = joint_poses[std::size_t(r)];
+    const SE3Tpl<S>& B = model.jointOffset(r);
+    const int parent = model.parent(r);
+    if (parent < 0) {
       K = B;
-    } else {  // K = K_{r-1} B in place, without a temporary pose
-      const SE3Tpl<S>& P = data.joint_poses[std::size_t(r) - 1];
-      multiplyByShaped(K.R, P.R, B.R, chain.offsetShape(r));
+    } else {  // K = K_parent B in place, without a temporary pose
+      const SE3Tpl<S>& P = joint_poses[std::size_t(parent)];
+      multiplyByShaped(K.R, P.R, B.R, model.offsetShape(r));
       K.p.noalias() = P.R * B.p;
       K.p += P.p;
     }
     const S t = q(r);
     const auto z = K.R.col(2);
-    if (chain.isPrismatic(r)) {
+    if (model.isPrismatic(r)) {
       K.p += t * z;
-      data.spatial_screws.col(r) << Vector3<S>::Zero(), z;
+      spatial_screws.col(r) << Vector3<S>::Zero(), z;
       continue;
     }
     const S c = std::cos(t), s = std::sin(t);
     const Vector3<S> x = K.R.col(0), y = K.R.col(1);
     K.R.col(0) = c * x + s * y;
     K.R.col(1) = c * y - s * x;
-    const S h = chain.pitch(r);
+    const S h = model.pitch(r);
     if (h != S(0)) K.p += (h * t) * z;
-    data.spatial_screws.col(r) << z, K.p.cross(z) + h * z;
+    spatial_screws.col(r) << z, K.p.cross(z) + h * z;
   }
+}
+
+template <typename S>
+void jointPosesKernel(const ChainTpl<S>& chain,
+                      DataTpl<S>& data,
+                      const Eigen::Ref<const VectorX<S>>& q) {
+  jointPosesLoop(chain, data.joint_poses, data.spatial_screws, q);
   data.target = data.body < 0 ? data.joint_poses.back() * chain.tipFromJointFrame()
                               : data.joint_poses[std::size_t(data.body)] *
                                     chain.jointFrame(data.body).inverse();

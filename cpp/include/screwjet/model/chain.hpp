@@ -14,6 +14,7 @@
 #include "screwjet/core/rotation_shape.hpp"
 #include "screwjet/core/se3.hpp"
 #include "screwjet/core/types.hpp"
+#include "screwjet/model/joint_frames.hpp"
 
 namespace screwjet {
 
@@ -153,6 +154,10 @@ class ChainTpl {
   /// Pitch h_i = w . v (0 for revolute and prismatic joints).
   Scalar pitch(int i) const { return pitches_.at(std::size_t(i)); }
   bool isPrismatic(int i) const { return types_[std::size_t(i)] == JointType::Prismatic; }
+  /// The joint whose body carries body r: r - 1 (-1, the ground, for r = 0). A chain is the
+  /// tree whose every parent is the previous joint (model/tree.hpp), and the forward
+  /// kinematics kernel reads the topology through this one function.
+  int parent(int r) const { return r - 1; }
 
   /// G_r: joint r's frame in body r's frame, whose z axis is the joint axis (through the foot
   /// point of the axis), so that X_r = Ad(G_r) (e_z, h_r e_z), or Ad(G_r) (0, e_z) for a
@@ -200,29 +205,13 @@ class ChainTpl {
     return out;
   }
 
-  // A rotation whose third column is the unit vector z.
-  static Matrix3<Scalar> frameWithZ(const Vector3<Scalar>& z) {
-    const Vector3<Scalar> helper =
-        std::abs(z(0)) < Scalar(0.9) ? Vector3<Scalar>::UnitX() : Vector3<Scalar>::UnitY();
-    const Vector3<Scalar> x = (helper - helper.dot(z) * z).normalized();
-    Matrix3<Scalar> R;
-    R << x, z.cross(x), z;
-    return R;
-  }
-
   void initJointFrames() {
     const int n = dof();
     G_.resize(std::size_t(n));
     Bj_.resize(std::size_t(n));
     offset_shapes_.resize(std::size_t(n));
     for (int r = 0; r < n; ++r) {
-      const Vector3<Scalar> w = X_.col(r).template head<3>();
-      const Vector3<Scalar> v = X_.col(r).template tail<3>();
-      if (isPrismatic(r)) {
-        G_[std::size_t(r)] = SE3(frameWithZ(v), Vector3<Scalar>::Zero());
-      } else {
-        G_[std::size_t(r)] = SE3(frameWithZ(w), w.cross(v));  // the axis' foot point
-      }
+      G_[std::size_t(r)] = internal::jointFrameOf<Scalar>(X_.col(r), isPrismatic(r));
     }
     for (int r = 0; r < n; ++r) {
       const SE3 previous = r == 0 ? SE3() : G_[std::size_t(r) - 1].inverse();
