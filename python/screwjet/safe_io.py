@@ -16,6 +16,8 @@ import secrets
 import stat
 from pathlib import Path
 
+from ._core import ArgumentTypeError
+
 #: Default size cap of the files screwjet reads (URDF): 64 MiB.
 DEFAULT_MAX_BYTES = 64 * 2**20
 
@@ -29,9 +31,10 @@ _KINDS = (
 
 
 def check_max_bytes(max_bytes) -> int:
-    """``max_bytes`` as an int >= 1, or a ValueError naming it."""
+    """``max_bytes`` as an int >= 1; an ArgumentTypeError (a TypeError and a ValueError) for
+    a wrong type, a ValueError for a wrong value, each naming it."""
     if isinstance(max_bytes, bool) or not isinstance(max_bytes, int):
-        raise ValueError(
+        raise ArgumentTypeError(
             f"max_bytes: expected an int >= 1, got {max_bytes!r} ({type(max_bytes).__name__})"
         )
     if max_bytes < 1:
