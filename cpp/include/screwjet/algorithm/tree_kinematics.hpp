@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Forward kinematics of a whole tree in one pass from the root (MATH.md §2-3, §9).
+// Forward kinematics of a whole tree in one pass from the root (MATH.md §2-3, §8).
 #pragma once
 
 #include "screwjet/algorithm/kinematics.hpp"

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// TreeTpl: an immutable kinematic tree of one-DOF joints, fixed base (MATH.md §2, §9).
+// TreeTpl: an immutable kinematic tree of one-DOF joints, fixed base (MATH.md §2, §8).
 #pragma once
 
 #include <optional>
@@ -27,7 +27,7 @@ struct TreeFrameTpl {
   SE3Tpl<Scalar> placement;  ///< the frame's pose in that body's frame (or the ground's)
 };
 
-/// \brief An immutable tree of n one-DOF joints on a fixed base (MATH.md §9).
+/// \brief An immutable tree of n one-DOF joints on a fixed base (MATH.md §8).
 ///
 /// Joint r moves body r relative to body parent(r) (the ground for parent -1), with
 /// parent(r) < r, so that the joints are numbered from the root outwards and q is indexed by
