@@ -1,0 +1,166 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// MechanismTpl: cycle basis of the joint graph, closure residual and constraint Jacobian, and
+// the Newton closure, on planar linkages whose answers follow from their geometry.
+#include "test_utils.hpp"
+
+namespace {
+
+using namespace screwjet_test;
+
+Vec6 planarRevolute(double x, double y) {
+  const Vec3 z(0, 0, 1), p(x, y, 0);
+  Vec6 X;
+  X << z, p.cross(z);
+  return X;
+}
+
+// A Watt-type planar six-bar: the four-bar 0-1-2-3 and the dyad 2-4-5 back to ground.
+struct Linkage {
+  std::vector<std::pair<int, int>> joints;
+  Mat6X screws;
+};
+
+Linkage sixBar() {
+  Linkage l;
+  l.joints = {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {2, 4}, {4, 5}, {5, 0}};
+  const double pts[7][2] = {{0, 0},     {0.3, 1.1}, {1.6, 1.3}, {1.9, 0.1},
+                            {1.2, 2.2}, {2.6, 2.7}, {3.1, 0.4}};
+  l.screws.resize(6, 7);
+  for (int i = 0; i < 7; ++i) l.screws.col(i) = planarRevolute(pts[i][0], pts[i][1]);
+  return l;
+}
+
+// Every joint's displacement consistency, from a spanning walk written here: D_b = D_a
+// exp(Y q) must hold for every joint once the bodies' displacements follow a tree.
+double independentClosureError(const Linkage& l, const Eigen::VectorXd& q) {
+  std::vector<Mat4> D(6);
+  std::vector<bool> known(6, false);
+  D[0] = Mat4::Identity();
+  known[0] = true;
+  for (int sweep = 0; sweep < 6; ++sweep) {
+    for (std::size_t i = 0; i < l.joints.size(); ++i) {
+      const auto [a, b] = l.joints[i];
+      const Mat4 E = expRef(l.screws.col(Eigen::Index(i)), q(Eigen::Index(i)));
+      if (known[std::size_t(a)] && !known[std::size_t(b)]) {
+        D[std::size_t(b)] = D[std::size_t(a)] * E;
+        known[std::size_t(b)] = true;
+      } else if (known[std::size_t(b)] && !known[std::size_t(a)]) {
+        D[std::size_t(a)] = D[std::size_t(b)] * rigidInverse(E);
+        known[std::size_t(a)] = true;
+      }
+    }
+  }
+  double worst = 0;
+  for (std::size_t i = 0; i < l.joints.size(); ++i) {
+    const auto [a, b] = l.joints[i];
+    const Mat4 E = expRef(l.screws.col(Eigen::Index(i)), q(Eigen::Index(i)));
+    worst = std::max(worst, (D[std::size_t(a)] * E - D[std::size_t(b)]).cwiseAbs().maxCoeff());
+  }
+  return worst;
+}
+
+TEST(Mechanism, CycleBasisHasNMinusBodiesPlusOneLoops) {
+  const Linkage l = sixBar();
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  EXPECT_EQ(mech.bodyCount(), 6);
+  EXPECT_EQ(mech.loopCount(), 7 - 6 + 1);
+  for (const auto& loop : mech.loops()) {
+    // A closed walk: each joint leaves the body the previous one entered.
+    int body = -1, start = -1;
+    for (std::size_t k = 0; k < loop.joints.size(); ++k) {
+      const auto [a, b] = l.joints[std::size_t(loop.joints[k])];
+      const int from = loop.signs[k] > 0 ? a : b, to = loop.signs[k] > 0 ? b : a;
+      if (k == 0) start = from;
+      if (k > 0) {
+        EXPECT_EQ(from, body);
+      }
+      body = to;
+    }
+    EXPECT_EQ(body, start);
+  }
+}
+
+TEST(Mechanism, PlanarSixBarHasOneDegreeOfFreedomAtFirstOrder) {
+  const Linkage l = sixBar();
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  screwjet::MechanismData data(mech);
+  screwjet::computeConstraintJacobian(mech, data, Eigen::VectorXd::Zero(7));
+  EXPECT_LT(data.residual.cwiseAbs().maxCoeff(), 1e-15);
+  // Planar: 3 independent rows per loop, so rank 6 and 7 - 6 = 1 degree of freedom.
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(data.jacobian);
+  lu.setThreshold(1e-10);
+  EXPECT_EQ(lu.rank(), 6);
+}
+
+TEST(Mechanism, CloseHoldsTheFixedJointAndClosesEveryJoint) {
+  const Linkage l = sixBar();
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  Eigen::VectorXd guess = Eigen::VectorXd::Zero(7);
+  guess(0) = 0.15;
+  std::vector<bool> fixed(7, false);
+  fixed[0] = true;
+  const Eigen::VectorXd q = screwjet::closeMechanism(mech, guess, fixed);
+  EXPECT_EQ(q(0), 0.15);
+  EXPECT_LT(independentClosureError(l, q), 1e-11);
+  EXPECT_GT(independentClosureError(l, guess), 1e-3);  // the guess itself was open
+}
+
+TEST(Mechanism, JacobianIsTheDerivativeOfTheResidualAtAClosedConfiguration) {
+  const Linkage l = sixBar();
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  Eigen::VectorXd guess = Eigen::VectorXd::Zero(7);
+  guess(0) = -0.2;
+  std::vector<bool> fixed(7, false);
+  fixed[0] = true;
+  const Eigen::VectorXd q = screwjet::closeMechanism(mech, guess, fixed);
+  screwjet::MechanismData data(mech);
+  screwjet::computeConstraintJacobian(mech, data, q);
+  const Eigen::MatrixXd J = data.jacobian;
+  const double h = 1e-6;
+  for (int j = 0; j < 7; ++j) {
+    Eigen::VectorXd qp = q, qm = q;
+    qp(j) += h;
+    qm(j) -= h;
+    screwjet::computeClosureResidual(mech, data, qp);
+    const Eigen::VectorXd rp = data.residual;
+    screwjet::computeClosureResidual(mech, data, qm);
+    EXPECT_MATRIX_NEAR(((rp - data.residual) / (2 * h)).eval(), J.col(j).eval(), 1e-8);
+  }
+}
+
+TEST(Mechanism, LogPoseInvertsTheExponential) {
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Mat4 T = randomPose(rng);
+    const Vec6 xi = screwjet::logPose(screwjet::SE3::fromHomogeneous(T));
+    EXPECT_MATRIX_NEAR(expRef(xi, 1.0), T, 1e-12);
+  }
+  EXPECT_MATRIX_NEAR(screwjet::logPose(screwjet::SE3()), Vec6::Zero(), 0.0);
+}
+
+TEST(Mechanism, BadInputNamesTheJointOrBody) {
+  const Linkage l = sixBar();
+  auto throwsWith = [&](const std::function<void()>& f, const std::string& text) {
+    try {
+      f();
+      ADD_FAILURE() << "no exception; expected one mentioning " << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  auto joints = l.joints;
+  joints[3] = {3, 3};
+  throwsWith([&] { screwjet::Mechanism(joints, l.screws); }, "joints[3]: connects body 3");
+  joints = l.joints;
+  joints[6] = {5, 7};  // body 6 exists only through its number: unreachable
+  throwsWith([&] { screwjet::Mechanism(joints, l.screws); }, "body 6 is not connected");
+  throwsWith([&] { screwjet::Mechanism(l.joints, l.screws.leftCols(5)); }, "screws: expected");
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  Eigen::VectorXd far = Eigen::VectorXd::Zero(7);
+  far(0) = 3.0;  // the crank cannot turn that far: no closed configuration
+  std::vector<bool> fixed(7, false);
+  fixed[0] = true;
+  throwsWith([&] { screwjet::closeMechanism(mech, far, fixed); }, "does not close");
+}
+
+}  // namespace
