@@ -163,4 +163,80 @@ TEST(Mechanism, BadInputNamesTheJointOrBody) {
   throwsWith([&] { screwjet::closeMechanism(mech, far, fixed); }, "does not close");
 }
 
+// The six-bar with its four-bar 0-1-2-3 a flat parallelogram (crank and rocker 1, ground and
+// coupler 2, all on the x axis): a bifurcation of the parallelogram and anti-parallelogram
+// branches, which the dyad 2-4-5 (generic, off the axis) must not remove.
+Linkage flatParallelogramSixBar() {
+  Linkage l = sixBar();
+  const double pts[4][2] = {{0, 0}, {1, 0}, {3, 0}, {2, 0}};
+  for (int i = 0; i < 4; ++i) l.screws.col(i) = planarRevolute(pts[i][0], pts[i][1]);
+  return l;
+}
+
+TEST(MechanismMobility, SixBarIsRegularWithOneDegreeOfFreedom) {
+  const Linkage l = sixBar();
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  const auto m = screwjet::localMobility(mech, Eigen::VectorXd::Zero(7), 3);
+  EXPECT_EQ(m.first_order_dof, 1);
+  EXPECT_EQ(m.dof, 1);
+  EXPECT_EQ(m.kind, screwjet::MobilityKind::Regular);
+  EXPECT_EQ(m.cokernel.rows(), 12);
+  EXPECT_EQ(m.cokernel.cols(), 12 - 6);  // planar: 3 of each loop's 6 rows are never reached
+}
+
+TEST(MechanismMobility, LockingTheCrankMakesTheSixBarRigid) {
+  const Linkage l = sixBar();
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  std::vector<bool> locked(7, false);
+  locked[0] = true;
+  const auto m = screwjet::localMobility(mech, Eigen::VectorXd::Zero(7), 3, 1e-8, 1e-9, locked);
+  EXPECT_EQ(m.first_order_dof, 0);
+  EXPECT_EQ(m.dof, 0);
+  EXPECT_EQ(m.kernel.rows(), 7);
+}
+
+TEST(MechanismMobility, FlatParallelogramKeepsItsBifurcation) {
+  const Linkage l = flatParallelogramSixBar();
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  const auto m = screwjet::localMobility(mech, Eigen::VectorXd::Zero(7), 3);
+  EXPECT_EQ(m.first_order_dof, 2);
+  EXPECT_EQ(m.kind, screwjet::MobilityKind::Bifurcation);
+  EXPECT_EQ(m.branches.size(), 2u);
+  EXPECT_EQ(m.dof, 1);
+  // Each branch moves the crank (joint 0) and the rocker (joint 3) together: the
+  // parallelogram branch with equal rates, the anti-parallelogram one with rates of ratio
+  // -1/... ; on both the crank moves, so row 0 of each one-dimensional branch is nonzero.
+  for (const auto& b : m.branches) EXPECT_GT(std::abs(b(0, 0)), 1e-6);
+}
+
+TEST(MechanismMobility, OneLoopMechanismIsTheLoop) {
+  // The four-bar alone, as a Mechanism and as a Loop (its traversal 0, 1, 2, 3 with signs +).
+  const Linkage l = flatParallelogramSixBar();
+  const std::vector<std::pair<int, int>> joints{{0, 1}, {1, 2}, {2, 3}, {3, 0}};
+  const Mat6X screws = l.screws.leftCols(4);
+  const screwjet::Mechanism mech(joints, screws);
+  ASSERT_EQ(mech.loopCount(), 1);
+  const auto a = screwjet::localMobility(mech, Eigen::VectorXd::Zero(4), 3);
+  const auto& loop = mech.loops()[0];
+  Eigen::VectorXd ql = Eigen::VectorXd::Zero(4);
+  const auto b = screwjet::localMobility(loop.loop, ql, 3);
+  EXPECT_EQ(a.first_order_dof, b.first_order_dof);
+  EXPECT_EQ(a.dof, b.dof);
+  EXPECT_EQ(a.kind, b.kind);
+  EXPECT_EQ(a.branches.size(), b.branches.size());
+}
+
+TEST(MechanismMobility, RefusesAnOpenConfigurationNamingTheLoop) {
+  const Linkage l = sixBar();
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
+  q(5) = 0.3;
+  try {
+    screwjet::localMobility(mech, q, 2);
+    ADD_FAILURE() << "an open configuration was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("does not close loop"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace

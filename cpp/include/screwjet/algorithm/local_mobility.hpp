@@ -88,7 +88,7 @@ struct LocalMobilityTpl {
   /// checked (its rulings); n x 0 otherwise.
   Matrix rulings;
   Matrix kernel;    ///< n x first_order_dof, orthonormal basis K of ker J
-  Matrix cokernel;  ///< 6 x (6 - rank J), orthonormal basis of the complement of image J
+  Matrix cokernel;  ///< 6 L x (6 L - rank J), orthonormal basis of the complement of image J
   std::vector<CompatibilityConditionTpl<Scalar>> conditions;  ///< every condition evaluated
   int order = 0;
   Scalar tol = Scalar(0);
@@ -102,9 +102,9 @@ namespace internal {
 
 /// Throws unless the order-2 forms of nj joints (3 * 6 * nj^2 scalars) fit in memory_limit.
 template <typename S>
-void checkMobilityFormMemory(int nj, std::size_t memory_limit) {
+void checkMobilityFormMemory(int nj, std::size_t memory_limit, int loops = 1) {
   const long double form_bytes =
-      3.0L * 6.0L * (long double)nj * (long double)nj * (long double)sizeof(S);
+      3.0L * 6.0L * (long double)loops * (long double)nj * (long double)nj * (long double)sizeof(S);
   if (form_bytes > (long double)memory_limit) {
     fail("local mobility: the order-2 forms of n = ", nj, " joints need about ",
          shortNumber(double(form_bytes), 4), " bytes, over the memory limit of ", memory_limit,
@@ -203,8 +203,8 @@ OrderTwoCandidates<S> orderTwoCandidates(LoopContext<S>& ctx,
     out.notes.push_back("order 1: the branches are ker J, no higher order checked");
     return c;
   }
-  const S bscale = bracketScale<S>(ctx.J());
-  const std::vector<Matrix> full = secondOrderForms<S>(ctx.J(), ctx.U());
+  const S bscale = ctx.bracketScale();
+  const std::vector<Matrix> full = ctx.secondOrderForms();
   std::vector<Matrix> A, rel;
   S worst = S(0);
   for (const Matrix& F : full) {
@@ -394,6 +394,22 @@ void classifyMobility(std::vector<DenseMatrix<S>> branches,
   }
 }
 
+/// Steps 1-3 and the kind on a built context (localMobility of a loop or a mechanism).
+template <typename S>
+LocalMobilityTpl<S> mobilityOf(LoopContext<S>& ctx, int order, S tol) {
+  LocalMobilityTpl<S> out;
+  out.first_order_dof = int(ctx.K().cols());
+  out.kernel = ctx.K();
+  out.cokernel = ctx.U();
+  out.order = order;
+  out.tol = tol;
+  const OrderTwoCandidates<S> c = orderTwoCandidates<S>(ctx, order, tol, out);
+  std::vector<DenseMatrix<S>> branches = higherOrderBranches<S>(ctx, c.candidates, order, tol, out);
+  const Eigen::Index passing_rulings = checkRulings<S>(ctx, c, ctx.n(), order, tol, out);
+  classifyMobility<S>(std::move(branches), passing_rulings > 0, c.cone_dim, ctx.K().cols(), out);
+  return out;
+}
+
 }  // namespace internal
 
 /// \brief Higher-order local mobility of a single closed loop at q (MATH.md §7.2).
@@ -454,20 +470,11 @@ LocalMobilityTpl<S> localMobility(const LoopTpl<S>& loop,
   checkLoopClosed(loop, q, closure_tol);
   internal::checkMobilityFormMemory<S>(chain.dof(), memory_limit);
 
-  internal::LoopContext<S> ctx(chain, q, order, tol);
-  LocalMobilityTpl<S> out;
-  out.first_order_dof = int(ctx.K().cols());
-  out.kernel = ctx.K();
-  out.cokernel = ctx.U();
-  out.order = order;
-  out.tol = tol;
-  const internal::OrderTwoCandidates<S> c = internal::orderTwoCandidates<S>(ctx, order, tol, out);
-  std::vector<internal::DenseMatrix<S>> branches =
-      internal::higherOrderBranches<S>(ctx, c.candidates, order, tol, out);
-  const Eigen::Index passing_rulings = internal::checkRulings<S>(ctx, c, q.size(), order, tol, out);
-  internal::classifyMobility<S>(std::move(branches), passing_rulings > 0, c.cone_dim,
-                                ctx.K().cols(), out);
-  return out;
+  std::vector<int> vars(std::size_t(chain.dof()));
+  for (int k = 0; k < chain.dof(); ++k) vars[std::size_t(k)] = k;
+  internal::LoopContext<S> ctx({internal::ConstraintLoop<S>{&chain, q, std::move(vars)}},
+                               chain.dof(), order, tol);
+  return internal::mobilityOf<S>(ctx, order, tol);
 }
 
 }  // namespace screwjet

@@ -17,50 +17,108 @@
 
 namespace screwjet::internal {
 
-/// The loop's linearization at q and the F_k evaluations built on it (MATH.md §6, §7.2).
+/// One loop of a constraint system: the loop's chain (its screws s_j Y_j in traversal order,
+/// MATH.md §9), the chain's joint values, and the variable each chain joint is (-1: a joint
+/// held still, whose derivatives are zero).
+template <typename S>
+struct ConstraintLoop {
+  const ChainTpl<S>* chain = nullptr;
+  Eigen::Matrix<S, Eigen::Dynamic, 1> q;
+  std::vector<int> vars;
+};
+
+/// The linearization at q of the stacked loop constraints of one or more loops, and the F_k
+/// evaluations built on it (MATH.md §6, §7.2, §9). A single loop is the system of one loop
+/// whose chain joint k is variable k.
 template <typename S>
 class LoopContext {
  public:
   using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
   using Matrix = DenseMatrix<S>;
 
-  LoopContext(const ChainTpl<S>& chain, const Vec& q, int order, S tol)
-      : chain_(chain), q_(q), n_(chain.dof()), tol_(tol), time_(chain, std::max(order - 1, 0)) {
-    J_ = jointScrews(chain, q, Frame::Spatial);
+  /// \param[in] loops   the loops (each chain outlives the context)
+  /// \param[in] n_vars  the number of variables (free joints)
+  LoopContext(std::vector<ConstraintLoop<S>> loops, int n_vars, int order, S tol)
+      : loops_(std::move(loops)), n_(n_vars), tol_(tol) {
+    const Eigen::Index rows = 6 * Eigen::Index(loops_.size());
+    J_.setZero(rows, n_);
+    for (std::size_t l = 0; l < loops_.size(); ++l) {
+      const ConstraintLoop<S>& loop = loops_[l];
+      times_.emplace_back(*loop.chain, std::max(order - 1, 0));
+      screws_.push_back(jointScrews(*loop.chain, loop.q, Frame::Spatial));
+      for (std::size_t k = 0; k < loop.vars.size(); ++k) {
+        if (loop.vars[k] >= 0) {
+          J_.template block<6, 1>(6 * Eigen::Index(l), loop.vars[k]) =
+              screws_.back().col(Eigen::Index(k));
+        }
+      }
+    }
     if (!J_.allFinite())
       fail("the loop's spatial Jacobian at q overflowed to inf/NaN (expected finite joint screws)");
-    const SvdSplit<S> parts = svdSplit<S>(Matrix(J_), tol);
+    const SvdSplit<S> parts = svdSplit<S>(J_, tol);
     rank_ = parts.rank;
     U_ = parts.complement;
     K_ = parts.kernel;
-    Jpinv_ = pseudoInverse<S>(Matrix(J_), tol);
+    Jpinv_ = pseudoInverse<S>(J_, tol);
     c_ = S(1);
-    for (int i = 0; i < n_; ++i) c_ = std::max(c_, J_.col(i).norm());
+    for (const Matrix6X<S>& screws : screws_) {
+      for (Eigen::Index i = 0; i < screws.cols(); ++i) c_ = std::max(c_, screws.col(i).norm());
+    }
   }
 
   int n() const { return n_; }
   S tol() const { return tol_; }
-  const Matrix6X<S>& J() const { return J_; }
+  /// The stacked constraint Jacobian (6 L x n): loop l's rows 6l..6l+5.
+  const Matrix& J() const { return J_; }
   const Matrix& U() const { return U_; }
   const Matrix& K() const { return K_; }
   Eigen::Index d1() const { return K_.cols(); }
 
-  /// F_k(q', ..., q^(k-1)) = d^(k-1) V / dt^(k-1) with q^(k) = 0, k = derivs.size() + 1; NaN
-  /// for non-finite input (a search that ran away).
-  Vector6<S> F(const std::vector<Vec>& derivs) {
-    const Eigen::Index rows = Eigen::Index(derivs.size()) + 2;
-    qs_.setZero(rows, n_);
-    qs_.row(0) = q_.transpose();
-    for (std::size_t m = 0; m < derivs.size(); ++m) {
-      if (!derivs[m].allFinite()) return Vector6<S>::Constant(std::numeric_limits<S>::quiet_NaN());
-      qs_.row(Eigen::Index(m) + 1) = derivs[m].transpose();
+  /// The order-2 forms u_l^T F_2(x) = x^T A_l x of the stacked system (n x n each).
+  std::vector<Matrix> secondOrderForms() const {
+    std::vector<Matrix> forms(std::size_t(U_.cols()), Matrix::Zero(n_, n_));
+    for (std::size_t l = 0; l < loops_.size(); ++l) {
+      const Matrix U_rows = U_.middleRows(6 * Eigen::Index(l), 6);
+      addSecondOrderForms<S>(screws_[l], loops_[l].vars, U_rows, forms);
     }
-    computeTwistDerivatives(chain_, time_, qs_);
-    return time_.twists.col(Eigen::Index(derivs.size()));
+    return forms;
+  }
+
+  /// max_ij |S_i| |S_j| over every loop's screws: the size of the brackets.
+  S bracketScale() const {
+    S m = S(0);
+    for (const Matrix6X<S>& screws : screws_) m = std::max(m, internal::bracketScale<S>(screws));
+    return m;
+  }
+
+  /// F_k(q', ..., q^(k-1)) = d^(k-1) V / dt^(k-1) with q^(k) = 0 of every loop, stacked,
+  /// k = derivs.size() + 1; NaN for non-finite input (a search that ran away).
+  Vec F(const std::vector<Vec>& derivs) {
+    Vec out(6 * Eigen::Index(loops_.size()));
+    for (const Vec& d : derivs) {
+      if (!d.allFinite()) return Vec::Constant(out.size(), std::numeric_limits<S>::quiet_NaN());
+    }
+    const Eigen::Index rows = Eigen::Index(derivs.size()) + 2;
+    for (std::size_t l = 0; l < loops_.size(); ++l) {
+      const ConstraintLoop<S>& loop = loops_[l];
+      const Eigen::Index m = Eigen::Index(loop.vars.size());
+      qs_.setZero(rows, m);
+      qs_.row(0) = loop.q.transpose();
+      for (std::size_t r = 0; r < derivs.size(); ++r) {
+        for (Eigen::Index k = 0; k < m; ++k) {
+          const int v = loop.vars[std::size_t(k)];
+          if (v >= 0) qs_(Eigen::Index(r) + 1, k) = derivs[r](v);
+        }
+      }
+      computeTwistDerivatives(*loop.chain, times_[l], qs_);
+      out.template segment<6>(6 * Eigen::Index(l)) =
+          times_[l].twists.col(Eigen::Index(derivs.size()));
+    }
+    return out;
   }
 
   /// Cokernel coordinates U^T F_k relative to max(|F_k|, c^k).
-  Vec residual(const Vector6<S>& F, int k) const {
+  Vec residual(const Vec& F, int k) const {
     return (U_.transpose() * F) / std::max(F.norm(), std::pow(c_, S(k)));
   }
 
@@ -70,7 +128,7 @@ class LoopContext {
     std::vector<Vec> derivs{e};
     std::vector<Vec> out;
     for (int m = 2; m <= int(zs.size()) + 2; ++m) {
-      const Vector6<S> Fm = F(derivs);
+      const Vec Fm = F(derivs);
       out.push_back(residual(Fm, m));
       if (m - 2 < int(zs.size())) derivs.push_back(-Jpinv_ * Fm + K_ * zs[std::size_t(m - 2)]);
     }
@@ -78,13 +136,13 @@ class LoopContext {
   }
 
  private:
-  const ChainTpl<S>& chain_;
-  Vec q_;
+  std::vector<ConstraintLoop<S>> loops_;
   int n_;
   S tol_;
-  TimeDataTpl<S> time_;
+  std::vector<TimeDataTpl<S>> times_;
+  std::vector<Matrix6X<S>> screws_;
   RowMatrixX<S> qs_;
-  Matrix6X<S> J_;
+  Matrix J_;
   int rank_ = 0;
   Matrix U_, K_, Jpinv_;
   S c_ = S(1);

@@ -52,9 +52,11 @@ SvdSplit<S> svdSplit(const DenseMatrix<S>& M, S tol) {
     out.singular_values.resize(0);
     return out;
   }
-  if (!M.allFinite()) fail("svd: expected a finite matrix, got inf/NaN entries (an intermediate value overflowed)");
+  if (!M.allFinite())
+    fail("svd: expected a finite matrix, got inf/NaN entries (an intermediate value overflowed)");
   const Eigen::JacobiSVD<DenseMatrix<S>> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  if (svd.info() != Eigen::Success) fail("svd: did not converge (expected a finite, well-scaled matrix)");
+  if (svd.info() != Eigen::Success)
+    fail("svd: did not converge (expected a finite, well-scaled matrix)");
   const auto& s = svd.singularValues();
   int r = 0;
   if (s(0) > S(0)) {
@@ -77,7 +79,9 @@ Eigen::Matrix<S, Eigen::Dynamic, 1> leastSquares(const DenseMatrix<S>& A,
                                                  const Eigen::Matrix<S, Eigen::Dynamic, 1>& b) {
   if (A.rows() == 0 || A.cols() == 0) return Eigen::Matrix<S, Eigen::Dynamic, 1>::Zero(A.cols());
   if (!A.allFinite() || !b.allFinite()) {
-    fail("least squares: expected finite A and b, got inf/NaN entries (an intermediate value overflowed)");
+    fail(
+        "least squares: expected finite A and b, got inf/NaN entries (an intermediate value "
+        "overflowed)");
   }
   Eigen::JacobiSVD<DenseMatrix<S>> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
   if (svd.info() != Eigen::Success) fail("least squares: the SVD did not converge");
@@ -90,7 +94,10 @@ template <typename S>
 DenseMatrix<S> pseudoInverse(const DenseMatrix<S>& M, S tol) {
   DenseMatrix<S> out = DenseMatrix<S>::Zero(M.cols(), M.rows());
   if (M.size() == 0) return out;
-  if (!M.allFinite()) fail("pseudo-inverse: expected a finite matrix, got inf/NaN entries (an intermediate value overflowed)");
+  if (!M.allFinite())
+    fail(
+        "pseudo-inverse: expected a finite matrix, got inf/NaN entries (an intermediate value "
+        "overflowed)");
   const Eigen::JacobiSVD<DenseMatrix<S>> svd(M, Eigen::ComputeThinU | Eigen::ComputeThinV);
   if (svd.info() != Eigen::Success) fail("pseudo-inverse: the SVD did not converge");
   const auto& s = svd.singularValues();
@@ -114,7 +121,8 @@ DenseMatrix<S> orthonormalize(const DenseMatrix<S>& E) {
 /// of the largest count as tied and the first of them decides, so that rounding noise cannot
 /// flip the sign of, e.g., (1, -1, 0) / sqrt(2).
 template <typename S, typename Derived>
-Eigen::Matrix<S, Derived::RowsAtCompileTime, 1> canonicalSignLargest(const Eigen::MatrixBase<Derived>& x) {
+Eigen::Matrix<S, Derived::RowsAtCompileTime, 1> canonicalSignLargest(
+    const Eigen::MatrixBase<Derived>& x) {
   Eigen::Matrix<S, Derived::RowsAtCompileTime, 1> out = x;
   if (out.size() == 0) return out;
   const S largest = out.cwiseAbs().maxCoeff();
@@ -154,9 +162,37 @@ DenseMatrix<S> canonicalBasis(const DenseMatrix<S>& E) {
 
 /// Whether x lies in span(E) (E orthonormal): |x - E E^T x| <= tol |x|.
 template <typename S>
-bool spanContains(const DenseMatrix<S>& E, const Eigen::Matrix<S, Eigen::Dynamic, 1>& x,
+bool spanContains(const DenseMatrix<S>& E,
+                  const Eigen::Matrix<S, Eigen::Dynamic, 1>& x,
                   S tol = S(1e-6)) {
   return (x - E * (E.transpose() * x)).norm() <= tol * x.norm();
+}
+
+/// \brief Adds one loop's part of the order-2 forms: with the loop's spatial screws S_k in
+/// traversal order (6 x m), vars[k] the variable of traversal joint k (-1: a joint held
+/// still) and U_rows the loop's rows of the directions u_l (6 x c), forms[l](a, b) and
+/// forms[l](b, a) gain u_l^T [S_j, S_i] / 2 for j < i, a = vars[j], b = vars[i] (MATH.md
+/// §7.2, §9: F_2 sums the brackets of each loop in its traversal order).
+template <typename S>
+void addSecondOrderForms(const Matrix6X<S>& screws,
+                         const std::vector<int>& vars,
+                         const DenseMatrix<S>& U_rows,
+                         std::vector<DenseMatrix<S>>& forms) {
+  const Eigen::Index m = screws.cols(), c = U_rows.cols();
+  for (Eigen::Index i = 0; i < m; ++i) {
+    const int b = vars[std::size_t(i)];
+    if (b < 0) continue;
+    for (Eigen::Index j = 0; j < i; ++j) {
+      const int a = vars[std::size_t(j)];
+      if (a < 0) continue;
+      const Vector6<S> br = lieBracket(screws.col(j), screws.col(i));
+      for (Eigen::Index l = 0; l < c; ++l) {
+        const S half = S(0.5) * U_rows.col(l).dot(br);
+        forms[std::size_t(l)](a, b) += half;
+        forms[std::size_t(l)](b, a) += half;
+      }
+    }
+  }
 }
 
 /// \brief The symmetric n x n matrices A_l with x^T A_l x = u_l^T F_2(x),
@@ -166,16 +202,9 @@ template <typename S>
 std::vector<DenseMatrix<S>> secondOrderForms(const Matrix6X<S>& screws, const DenseMatrix<S>& U) {
   const Eigen::Index n = screws.cols(), c = U.cols();
   std::vector<DenseMatrix<S>> forms(std::size_t(c), DenseMatrix<S>::Zero(n, n));
-  for (Eigen::Index i = 0; i < n; ++i) {
-    for (Eigen::Index j = 0; j < i; ++j) {
-      const Vector6<S> b = lieBracket(screws.col(j), screws.col(i));
-      for (Eigen::Index l = 0; l < c; ++l) {
-        const S a = S(0.5) * U.col(l).dot(b);
-        forms[std::size_t(l)](j, i) = a;
-        forms[std::size_t(l)](i, j) = a;
-      }
-    }
-  }
+  std::vector<int> vars(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) vars[std::size_t(i)] = int(i);
+  addSecondOrderForms<S>(screws, vars, U, forms);
   return forms;
 }
 
@@ -221,7 +250,9 @@ class Random {
 /// Rows: the m unit axes, then `extra` directions with standard normal entries (seeded),
 /// each of unit length.
 template <typename S>
-DenseMatrix<S> unitStarts(Eigen::Index m, Eigen::Index extra, std::uint64_t seed,
+DenseMatrix<S> unitStarts(Eigen::Index m,
+                          Eigen::Index extra,
+                          std::uint64_t seed,
                           bool with_sum = false) {
   const Eigen::Index sum_row = with_sum ? 1 : 0;
   DenseMatrix<S> A(m + sum_row + extra, m);
