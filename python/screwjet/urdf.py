@@ -34,6 +34,7 @@ import numpy as np
 
 from ._core import Chain
 from .safe_io import DEFAULT_MAX_BYTES
+from .urdf_bodies import check_finite, check_locked, merged_inertia, model_of
 from .urdf_parse import (
     MOVING_TYPES,
     URDF_JOINT_TYPES,
@@ -89,33 +90,6 @@ class UrdfChain:
 # ---------------------------------------------------------------------------------------
 
 
-def _check_locked(model: UrdfModel, locked) -> dict[str, float]:
-    if locked is None:
-        return {}
-    if not isinstance(locked, dict):
-        raise ValueError(
-            f"locked: expected a dict joint name -> value, got {type(locked).__name__}"
-        )
-    out = {}
-    for name, value in locked.items():
-        if name not in model.joints:
-            raise ValueError(f"locked: unknown joint '{name}'")
-        joint = model.joints[name]
-        if joint.type not in MOVING_TYPES:
-            raise ValueError(
-                f"locked: joint '{name}' is of type '{joint.type}'; only revolute, continuous "
-                "and prismatic joints take a value"
-            )
-        try:
-            v = float(value)
-        except (TypeError, ValueError):
-            raise ValueError(f"locked: the value of joint '{name}' is not a number") from None
-        if not math.isfinite(v):
-            raise ValueError(f"locked: the value of joint '{name}' is not finite")
-        out[name] = v
-    return out
-
-
 @dataclass
 class _Walk:
     """The path and the bodies, shared by load_urdf and urdf_inertias."""
@@ -129,18 +103,6 @@ class _Walk:
     locked: dict[str, float]
 
 
-def _model(path_or_xml, max_bytes: int) -> UrdfModel:
-    if isinstance(path_or_xml, UrdfModel):
-        return path_or_xml
-    return parse_urdf(path_or_xml, max_bytes=max_bytes)
-
-
-def _check_finite(T: np.ndarray, what: str) -> np.ndarray:
-    if not np.all(np.isfinite(T)):
-        raise ValueError(f"{what}: the accumulated transform overflows (not finite)")
-    return T
-
-
 def _walk(path_or_xml, base: str, tip: str, locked, max_bytes: int) -> _Walk:
     # an overflow is reported by _check_finite, naming the joint, not warned about by numpy
     with np.errstate(over="ignore", invalid="ignore"):
@@ -148,13 +110,13 @@ def _walk(path_or_xml, base: str, tip: str, locked, max_bytes: int) -> _Walk:
 
 
 def _walk_unchecked(path_or_xml, base: str, tip: str, locked, max_bytes: int) -> _Walk:
-    model = _model(path_or_xml, max_bytes)
+    model = model_of(path_or_xml, max_bytes)
     for what, link in (("base", base), ("tip", tip)):
         if not isinstance(link, str):
             raise ValueError(f"{what}: expected a link name, got {type(link).__name__}")
         if link not in model.links:
             raise ValueError(f"unknown {what} link '{link}'")
-    values = _check_locked(model, locked)
+    values = check_locked(model, locked)
     # the path, tip upwards
     path: list[UrdfJoint] = []
     link = tip
@@ -185,12 +147,12 @@ def _walk_unchecked(path_or_xml, base: str, tip: str, locked, max_bytes: int) ->
     for joint in path:
         if joint.type in MOVING_TYPES and joint.name not in values:
             moving.append(joint)
-            offsets.append(_check_finite(acc @ joint.origin, f"joint '{joint.name}'"))
+            offsets.append(check_finite(acc @ joint.origin, f"joint '{joint.name}'"))
             acc = np.eye(4)
             bodies.append([])
         else:
             acc = acc @ joint.origin @ joint.motion(values.get(joint.name, 0.0))
-            _check_finite(acc, f"joint '{joint.name}'")
+            check_finite(acc, f"joint '{joint.name}'")
         if bodies:
             bodies[-1].append((joint.child, acc.copy()))
     if not moving:
@@ -210,7 +172,7 @@ def _walk_unchecked(path_or_xml, base: str, tip: str, locked, max_bytes: int) ->
                 if joint.child in path_links:
                     continue
                 child_pose = pose @ joint.origin @ joint.motion(values.get(jname, 0.0))
-                _check_finite(child_pose, f"joint '{jname}'")
+                check_finite(child_pose, f"joint '{jname}'")
                 body.append((joint.child, child_pose))
                 stack.append((joint.child, child_pose))
     return _Walk(model, moving, offsets, acc, bodies, record)
@@ -299,7 +261,9 @@ def urdf_inertias(
         the inertia is about the centre of mass. Every link rigidly attached to the body
         (fixed links up to the next moving joint, the links below the tip, and the locked
         branch links at their locked values) is merged in with the parallel-axis theorem.
-        A body without mass has com 0 and inertia 0. Parameters as :func:`load_urdf`.
+        A body without mass has com 0 and the rotational inertias of its links of mass 0
+        (0 if they have none; see :func:`screwjet.urdf_bodies.merged_inertia`). Parameters
+        as :func:`load_urdf`.
 
     Raises
     ------
@@ -307,36 +271,10 @@ def urdf_inertias(
         As :func:`load_urdf`, and for a body whose merged mass or inertia overflows.
     """
     w = _walk(path_or_xml, base, tip, locked, max_bytes)
-    return [_merged_inertia(w, r) for r in range(len(w.bodies))]
-
-
-def _merged_inertia(w: _Walk, r: int) -> tuple[float, np.ndarray, np.ndarray]:
-    """Body r's mass, com and inertia about the com, its links merged."""
-    parts = []
-    with np.errstate(over="ignore", invalid="ignore"):  # an overflow is raised below
-        for name, pose in w.bodies[r]:
-            inertial = w.model.links[name].inertial
-            if inertial is None or inertial[0] == 0.0:
-                continue
-            mass, T_in, I = inertial
-            T = pose @ T_in
-            R = T[:3, :3]
-            parts.append((mass, T[:3, 3], R @ I @ R.T))
-        total = sum(m for m, _, _ in parts)
-        if total == 0.0:
-            return (0.0, np.zeros(3), np.zeros((3, 3)))
-        com = sum(m * c for m, c, _ in parts) / total
-        inertia = np.zeros((3, 3))
-        for m, c, I in parts:
-            d = c - com
-            inertia += I + m * (float(d @ d) * np.eye(3) - np.outer(d, d))
-    if not (math.isfinite(total) and np.isfinite(com).all() and np.isfinite(inertia).all()):
-        links = ", ".join(name for name, _ in w.bodies[r][:5])
-        raise ValueError(
-            f"body of joint '{w.moving[r].name}' (links {links}): the merged mass or inertia "
-            "overflows (not finite)"
-        )
-    return (float(total), com, inertia)
+    return [
+        merged_inertia(w.model, body, f"body of joint '{w.moving[r].name}'")
+        for r, body in enumerate(w.bodies)
+    ]
 
 
 __all__ = [

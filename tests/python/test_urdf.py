@@ -346,6 +346,9 @@ class TestErrors:
             ({"f1": 1.0}, r"locked: joint 'f1' is of type 'fixed'"),
             ({"br": "x"}, r"locked: the value of joint 'br' is not a number"),
             ({"br": math.inf}, r"locked: the value of joint 'br' is not finite"),
+            # a bool or a numeric string is a mistake, not a joint value (both were taken)
+            ({"br": True}, r"locked: the value of joint 'br' is not a number .*got bool"),
+            ({"br": "0.5"}, r"locked: the value of joint 'br' is not a number .*got str"),
             ([("br", 1.0)], r"locked: expected a dict"),
         ],
     )
