@@ -11,8 +11,9 @@ Every number screwjet uses is checked: a decimal literal (``1``, ``-0.5``, ``2e-
 ``inf``, ``nan``, hex or ``1_000``), finite as a double (``1e400`` is refused), and the
 right count per attribute. Masses are >= 0, limits have lower <= upper, moving joints have
 a nonzero axis, and an inertia must be one a body can have (see :func:`check_inertia`).
-Attributes screwjet does not use (effort, velocity, dynamics, mimic multipliers, visuals)
-are not read, so they are not checked either.
+A moving joint's ``<limit>`` effort and velocity must be >= 0 (NaN in :class:`UrdfJoint`
+when absent). Attributes screwjet does not use (dynamics, mimic multipliers, visuals) are
+not read, so they are not checked either.
 """
 
 from __future__ import annotations
@@ -44,7 +45,12 @@ _NUMBER = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
 
 @dataclass(frozen=True)
 class UrdfJoint:
-    """One ``<joint>`` element: ``origin`` (4, 4) in the parent link frame, unit ``axis``."""
+    """One ``<joint>`` element: ``origin`` (4, 4) in the parent link frame, unit ``axis``.
+
+    ``limits`` is (lower, upper) ((-inf, inf) for continuous joints, None without
+    ``<limit>``), ``velocity`` and ``effort`` the ``<limit>`` bounds (NaN when absent), and
+    ``mimic`` the name of the joint mimicked (None for a joint without ``<mimic>``).
+    """
 
     name: str
     type: str
@@ -54,6 +60,8 @@ class UrdfJoint:
     axis: np.ndarray
     limits: tuple[float, float] | None = None
     mimic: str | None = None
+    velocity: float = math.nan
+    effort: float = math.nan
 
     def motion(self, value: float) -> np.ndarray:
         """The joint's motion (4, 4) at ``value`` (identity for fixed, floating, planar)."""
@@ -306,6 +314,20 @@ def _limits(el: ET.Element, jtype: str, what: str) -> tuple[float, float] | None
     return (lower, upper)
 
 
+def _rate_limits(el: ET.Element, jtype: str, what: str) -> tuple[float, float]:
+    """(velocity, effort) of a moving joint's ``<limit>``; NaN where absent."""
+    lel = el.find("limit")
+    if lel is None or jtype not in MOVING_TYPES:
+        return (math.nan, math.nan)
+    out = []
+    for attr in ("velocity", "effort"):
+        value = _float(lel, attr, f"{what} <limit>", math.nan)
+        if value < 0:
+            raise ValueError(f"{what} <limit>: negative {attr} {value}")
+        out.append(value)
+    return (out[0], out[1])
+
+
 def _joint(el: ET.Element, links: dict[str, UrdfLink]) -> UrdfJoint:
     name = el.get("name")
     if not name:
@@ -327,6 +349,7 @@ def _joint(el: ET.Element, links: dict[str, UrdfLink]) -> UrdfJoint:
         ends[tag] = link
     mel = el.find("mimic")
     mimic = None if mel is None else (mel.get("joint") or "")
+    velocity, effort = _rate_limits(el, jtype, what)
     return UrdfJoint(
         name,
         jtype,
@@ -336,6 +359,8 @@ def _joint(el: ET.Element, links: dict[str, UrdfLink]) -> UrdfJoint:
         _axis(el, jtype, what),
         _limits(el, jtype, what),
         mimic,
+        velocity,
+        effort,
     )
 
 
@@ -356,7 +381,8 @@ def parse_urdf(path_or_xml, *, max_bytes: int = DEFAULT_MAX_BYTES) -> UrdfModel:
         DOCTYPE or entity declaration, too many elements, a root that is not ``<robot>``, a
         link or joint without a name or with a duplicate name, an unknown joint type, a
         joint whose parent or child link does not exist, a link with two parent joints, a
-        cycle, a zero axis, limits with lower > upper, a negative mass, an inertia no body
+        cycle, a zero axis, limits with lower > upper, a negative velocity or effort limit,
+        a negative mass, an inertia no body
         has, or a malformed or non-finite number (each message names the element).
     """
     root = parse_xml(read_source(path_or_xml, max_bytes))
