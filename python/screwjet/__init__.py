@@ -21,7 +21,17 @@ Conventions
 
 from __future__ import annotations
 
-from . import _pickling, conventions, loops, models, motion_spaces, singularity, urdf, urdf_parse
+from . import (
+    _pickling,
+    conventions,
+    loops,
+    models,
+    motion_spaces,
+    singularity,
+    urdf,
+    urdf_parse,
+    urdf_tree,
+)
 from ._core import (
     CPP_VERSION,
     MAX_ORDER,
@@ -73,7 +83,9 @@ from .singularity import SingularityEscape, singularity_escape
 from .urdf import UrdfChain, from_urdf, load_urdf, urdf_inertias
 
 # pickle, copy and deepcopy keep the result classes' arrays read-only (see _pickling)
-_pickling.register_dataclasses(loops, motion_spaces, singularity, urdf, urdf_parse, models)
+_pickling.register_dataclasses(
+    loops, motion_spaces, singularity, urdf, urdf_parse, urdf_tree, models
+)
 
 __all__ = [
     "CPP_VERSION",
@@ -135,5 +147,6 @@ __all__ = [
     "twist_derivatives_closed_form",
     "urdf",
     "urdf_inertias",
+    "urdf_tree",
     "vee",
 ]
