@@ -5,6 +5,13 @@ Toolbox and many papers use **(v, w)**. The two orderings differ by the permutat
 (3, 4, 5, 0, 1, 2) of the 6-axis, which is its own inverse, so :func:`wv_to_vw` and
 :func:`vw_to_wv` do the same thing and exist to make the intent readable.
 
+Joint values: screwjet's q holds one number per joint (an angle or a length), in the
+joint order of the tree or chain, which for a URDF is Pinocchio's (see
+:mod:`screwjet.urdf_tree`). Pinocchio's configuration vector holds an unbounded
+(continuous) revolute joint as the pair (cos q, sin q), so its ``nq`` exceeds ``nv``;
+:func:`q_from_pinocchio` and :func:`q_to_pinocchio` convert, joint by joint (each joint's
+value at its ``idx_v`` in screwjet's q, at ``idx_q`` in Pinocchio's).
+
 The Pinocchio helpers import ``pinocchio`` (PyPI: ``pin``) only when called.
 """
 
@@ -205,11 +212,131 @@ def from_pinocchio(model, frame) -> Chain:
     return Chain.from_body(screws, offsets, tip=tip)
 
 
+#: Pinocchio joint models of one value (revolute or prismatic, any axis).
+_ONE_VALUE_JOINTS = frozenset(
+    {
+        *("JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"),
+        *("JointModelPX", "JointModelPY", "JointModelPZ", "JointModelPrismaticUnaligned"),
+    }
+)
+#: Pinocchio's unbounded revolute joints: configuration (cos q, sin q).
+_UNBOUNDED_JOINTS = frozenset(
+    ["JointModelRUBX", "JointModelRUBY", "JointModelRUBZ", "JointModelRevoluteUnboundedUnaligned"]
+)
+
+
+def _joint_layout(model) -> list[tuple[int, int, bool]]:
+    """(idx_q, idx_v, unbounded) per joint of a fixed-base one-DOF Pinocchio model."""
+    layout = []
+    for j in range(1, model.njoints):
+        joint = model.joints[j]
+        short = joint.shortname()
+        if short not in _ONE_VALUE_JOINTS and short not in _UNBOUNDED_JOINTS:
+            raise ValueError(
+                f"Pinocchio joint '{model.names[j]}' ({short}, nq={joint.nq}, nv={joint.nv}): "
+                "only revolute, prismatic and unbounded (continuous) revolute joints convert "
+                "(a fixed-base model of one-DOF joints)"
+            )
+        layout.append((int(joint.idx_q), int(joint.idx_v), short in _UNBOUNDED_JOINTS))
+    return layout
+
+
+def _configurations(x, size: int, what: str) -> np.ndarray:
+    arr = np.asarray(x)
+    if arr.dtype == bool or not (
+        np.issubdtype(arr.dtype, np.floating) or np.issubdtype(arr.dtype, np.integer)
+    ):
+        raise ValueError(f"{what}: expected an array of real numbers, got dtype {arr.dtype}")
+    arr = arr.astype(float)
+    if arr.ndim == 0 or arr.shape[-1] != size:
+        raise ValueError(
+            f"{what}: expected shape ({size},) or (..., {size}), got shape {arr.shape}"
+        )
+    if not np.isfinite(arr).all():
+        raise ValueError(f"{what}: expected finite values")
+    return arr
+
+
+def q_from_pinocchio(model, q_pin) -> np.ndarray:
+    """screwjet's q (nv,) from a Pinocchio configuration (nq,).
+
+    Parameters
+    ----------
+    model : pinocchio.Model
+        A fixed-base model whose joints are revolute, prismatic or unbounded revolute
+        (continuous), e.g. ``pin.buildModelFromUrdf(path)`` for a robot that
+        :func:`screwjet.urdf_tree.tree_description` loads.
+    q_pin : (nq,) or (..., nq) array
+        Pinocchio's configuration: an unbounded joint as (cos q, sin q) (any positive
+        multiple of them: the angle is atan2(sin, cos)).
+
+    Returns
+    -------
+    (nv,) or (..., nv) array
+        One value per joint, joint j's at ``model.joints[j].idx_v``; angles of unbounded
+        joints in (-pi, pi].
+
+    Raises
+    ------
+    ImportError
+        If pinocchio is not installed.
+    ValueError
+        For a joint of another type (free-flyer, planar, spherical, mimic, ...), naming it,
+        or a ``q_pin`` of the wrong shape or with non-finite values.
+    """
+    _import_pinocchio()
+    layout = _joint_layout(model)
+    arr = _configurations(q_pin, int(model.nq), "q_from_pinocchio: q_pin")
+    q = np.empty((*arr.shape[:-1], int(model.nv)))
+    for idx_q, idx_v, unbounded in layout:
+        if unbounded:
+            c, s = arr[..., idx_q], arr[..., idx_q + 1]
+            if np.any(np.hypot(c, s) == 0.0):
+                raise ValueError(
+                    f"q_from_pinocchio: q_pin[{idx_q}:{idx_q + 2}] (cos, sin) of an unbounded "
+                    "joint is (0, 0): no angle"
+                )
+            q[..., idx_v] = np.arctan2(s, c)
+        else:
+            q[..., idx_v] = arr[..., idx_q]
+    return q
+
+
+def q_to_pinocchio(model, q) -> np.ndarray:
+    """A Pinocchio configuration (nq,) from screwjet's q (nv,); see :func:`q_from_pinocchio`.
+
+    Parameters
+    ----------
+    model : pinocchio.Model
+        As for :func:`q_from_pinocchio`.
+    q : (nv,) or (..., nv) array
+        One value per joint, in Pinocchio's velocity order.
+
+    Returns
+    -------
+    (nq,) or (..., nq) array
+        Unbounded joints as (cos q, sin q), the others as q.
+    """
+    _import_pinocchio()
+    layout = _joint_layout(model)
+    arr = _configurations(q, int(model.nv), "q_to_pinocchio: q")
+    q_pin = np.empty((*arr.shape[:-1], int(model.nq)))
+    for idx_q, idx_v, unbounded in layout:
+        if unbounded:
+            q_pin[..., idx_q] = np.cos(arr[..., idx_v])
+            q_pin[..., idx_q + 1] = np.sin(arr[..., idx_v])
+        else:
+            q_pin[..., idx_q] = arr[..., idx_v]
+    return q_pin
+
+
 __all__ = [
     "SWAP",
     "from_pinocchio",
     "from_pinocchio_hessian",
     "pinocchio_joint_path",
+    "q_from_pinocchio",
+    "q_to_pinocchio",
     "to_pinocchio_hessian_layout",
     "vw_to_wv",
     "wv_to_vw",

@@ -184,3 +184,66 @@ class TestPinocchio:
         free.addFrame(pin.Frame("f", j, 0, pin.SE3.Identity(), pin.FrameType.OP_FRAME))
         with pytest.raises(ValueError, match=r"Pinocchio joint 'base' \(JointModelFreeFlyer"):
             cv.from_pinocchio(free, "f")
+
+
+class TestConfigurations:
+    """q_from_pinocchio / q_to_pinocchio: one value per joint <-> (cos, sin) pairs."""
+
+    def test_round_trip_and_layout(self, pin, model):
+        assert (model.nq, model.nv) == (7, 6)  # the unbounded joint 'c' takes two numbers
+        rng = np.random.default_rng(4)
+        q = rng.uniform(-3, 3, (5, model.nv))
+        q_pin = cv.q_to_pinocchio(model, q)
+        assert q_pin.shape == (5, model.nq)
+        c = model.joints[model.getJointId("c")]
+        np.testing.assert_allclose(q_pin[:, c.idx_q], np.cos(q[:, c.idx_v]))
+        np.testing.assert_allclose(q_pin[:, c.idx_q + 1], np.sin(q[:, c.idx_v]))
+        b = model.joints[model.getJointId("b")]
+        np.testing.assert_array_equal(q_pin[:, b.idx_q], q[:, b.idx_v])
+        np.testing.assert_allclose(cv.q_from_pinocchio(model, q_pin), q, atol=1e-15)
+        np.testing.assert_allclose(cv.q_from_pinocchio(model, q_pin[2]), q[2], atol=1e-15)
+        # Pinocchio's own neutral and random configurations
+        np.testing.assert_array_equal(cv.q_from_pinocchio(model, pin.neutral(model)), 0)
+        qr = pin.randomConfiguration(model, -np.ones(model.nq), np.ones(model.nq))
+        np.testing.assert_allclose(cv.q_to_pinocchio(model, cv.q_from_pinocchio(model, qr)), qr)
+
+    def test_angles_of_unbounded_joints(self, pin, model):
+        c = model.joints[model.getJointId("c")]
+        q_pin = pin.neutral(model)
+        q_pin[c.idx_q : c.idx_q + 2] = 2 * np.cos(4.0), 2 * np.sin(4.0)  # any positive scale
+        assert cv.q_from_pinocchio(model, q_pin)[c.idx_v] == pytest.approx(4.0 - 2 * np.pi)
+
+    def test_poses_of_a_urdf_tree_agree(self, pin):
+        from reference_tree import ReferenceTree
+        from test_urdf_tree_input import XML
+
+        desc = sj.urdf_tree.tree_description(XML)
+        tree = ReferenceTree.from_description(desc)
+        model = pin.buildModelFromXML(XML)
+        assert model.nq == model.nv + 1  # the continuous neck
+        data = model.createData()
+        for q in np.random.default_rng(5).uniform(-2, 2, (3, desc.dof)):
+            pin.forwardKinematics(model, data, cv.q_to_pinocchio(model, q))
+            pin.updateFramePlacements(model, data)
+            for name, body, placement in desc.frames:
+                pose = data.oMf[model.getFrameId(name, pin.BODY)].homogeneous
+                np.testing.assert_allclose(tree.pose(q, (body, placement)), pose, atol=1e-14)
+
+    def test_errors(self, pin, model):
+        free = pin.Model()
+        free.addJoint(0, pin.JointModelFreeFlyer(), pin.SE3.Identity(), "base")
+        for fn, x in ((cv.q_from_pinocchio, np.zeros(7)), (cv.q_to_pinocchio, np.zeros(6))):
+            with pytest.raises(ValueError, match=r"Pinocchio joint 'base' \(JointModelFreeFlyer"):
+                fn(free, x)
+        with pytest.raises(ValueError, match=r"q_to_pinocchio: q: expected shape \(6,\)"):
+            cv.q_to_pinocchio(model, np.zeros(7))
+        with pytest.raises(ValueError, match=r"q_from_pinocchio: q_pin: expected shape \(7,\)"):
+            cv.q_from_pinocchio(model, np.zeros((2, 6)))
+        with pytest.raises(ValueError, match=r"q_from_pinocchio: q_pin: expected shape"):
+            cv.q_from_pinocchio(model, 0.0)
+        with pytest.raises(ValueError, match=r"q_to_pinocchio: q: expected finite values"):
+            cv.q_to_pinocchio(model, np.full(6, np.nan))
+        with pytest.raises(ValueError, match=r"expected an array of real numbers, got dtype bool"):
+            cv.q_to_pinocchio(model, np.ones(6, bool))
+        with pytest.raises(ValueError, match=r"\(cos, sin\) of an unbounded joint is \(0, 0\)"):
+            cv.q_from_pinocchio(model, np.zeros(7))
