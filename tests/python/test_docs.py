@@ -32,7 +32,7 @@ AUTOSUMMARY = re.compile(r"^\.\. autosummary::\n((?:[ \t]+.*\n|\n)+)", re.MULTIL
 DIRECTIVE = re.compile(r"^\.\. (?:py:data|automodule)::\s+(\S+)", re.MULTILINE)
 #: The theory page predates the site and is included as it is (its sections are cited).
 LONG_PAGES = {"docs/MATH.md"}
-SUBMODULES = ("models", "conventions", "urdf", "report", "cli")
+SUBMODULES = ("models", "conventions", "urdf", "urdf_tree", "report", "cli")
 
 
 def page_id(path: Path) -> str:

@@ -106,6 +106,7 @@ def catalogue() -> dict[str, list]:
         ],
         "UrdfChain": [sj.load_urdf(URDF, "base", "tool")],
         "UrdfModel": [sj.urdf.parse_urdf(URDF)],
+        "UrdfTree": [sj.urdf_tree.tree_description(URDF)],
         "UrdfJoint": list(sj.urdf.parse_urdf(URDF).joints.values()),
         "UrdfLink": list(sj.urdf.parse_urdf(URDF).links.values()),
         "ModelInfo": list(sj.models.MODELS.values()),

@@ -182,7 +182,7 @@ class TestDescription:
 
     def test_chain_inertias_keep_a_massless_links_rotational_inertia(self):
         # regression: urdf_inertias dropped the rotational inertia of a link of mass 0
-        (_, _, (m, c, I)) = urdf.urdf_inertias(XML, "base", "head")
+        (_, (m, c, I)) = urdf.urdf_inertias(XML, "base", "head")
         assert m == 0.0 and not c.any()
         np.testing.assert_allclose(I, np.diag([2e-4, 3e-4, 4e-4]))
 
