@@ -19,14 +19,14 @@ Bodies and frames
     joints. Body r's frame is the child link frame of joint r, so its body screw is
     X_r = (axis, 0) for a revolute or continuous joint, (0, axis) for a prismatic one
     (screwjet's (w, v) order). The ground is body -1: the root link and the links fixed to
-    it. With T_r the pose of body r in the root link frame (the world),
+    it. With ``T[r]`` the pose of body r in the root link frame (the world)::
 
-        T_r(q) = T_parents[r](q) @ offsets[r] @ exp(hat(X_r) q_r),   T_-1 = identity,
+        T[r](q) = T[parents[r]](q) @ offsets[r] @ exp(hat(X[r]) q[r]),   T[-1] = identity,
 
     where ``offsets[r]`` (B_r) is body r's frame in its parent body's frame at q_r = 0:
     the fixed origins and locked motions from the parent body's link down to joint r's
     parent link, then joint r's ``<origin>``. Every URDF link is a frame (name, body,
-    placement): its pose is T_body(q) @ placement. URDF's conventions apply (the origin
+    placement): its pose is ``T[body](q) @ placement``. URDF's conventions apply (the origin
     xyz/rpy in the parent link frame, rpy fixed-axis R = Rz(yaw) Ry(pitch) Rx(roll), the
     axis in the joint frame).
 
@@ -188,7 +188,8 @@ def _bodies(model: UrdfModel, values: dict[str, float]) -> tuple[list[_Body], _B
     # (link, joint above it if it starts a new body else None, body, pose): the pose is the
     # link in the body's frame, or for a new body the offset in the parent body's frame. A
     # body gets its index when its link is visited, so the numbering is depth-first. The
-    # children are pushed in reverse, to be visited in the order of their joints' names.
+    # children are pushed in reverse, to be visited in the order of their joints' names
+    # (code points, which is the byte order of urdfdom's std::map of UTF-8 names).
     stack: list[tuple[str, UrdfJoint | None, int, np.ndarray]] = [(model.root, None, -1, np.eye(4))]
     while stack:
         link, joint, body, pose = stack.pop()
