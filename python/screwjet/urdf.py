@@ -104,7 +104,7 @@ class _Walk:
 
 
 def _walk(path_or_xml, base: str, tip: str, locked, max_bytes: int) -> _Walk:
-    # an overflow is reported by _check_finite, naming the joint, not warned about by numpy
+    # an overflow is reported by check_finite, naming the joint, not warned about by numpy
     with np.errstate(over="ignore", invalid="ignore"):
         return _walk_unchecked(path_or_xml, base, tip, locked, max_bytes)
 
