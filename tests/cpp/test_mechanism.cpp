@@ -239,4 +239,62 @@ TEST(MechanismMobility, RefusesAnOpenConfigurationNamingTheLoop) {
   }
 }
 
+// The six-bar closed along the crank path q0(t) = a t + b t^2 / 2 + c t^3 / 6 by the Newton
+// solver, then differentiated by O(h^4) central differences: the oracle of the closure
+// derivatives.
+TEST(ClosureDerivatives, AgreeWithTheNumericalClosureDifferentiatedAlongTheInputPath) {
+  const Linkage l = sixBar();
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  const double a = 0.7, b = -0.4, c = 1.3, h = 1e-2;
+  std::vector<bool> fixed(7, false);
+  fixed[0] = true;
+  auto closedAt = [&](double t) {
+    Eigen::VectorXd guess = Eigen::VectorXd::Zero(7);
+    guess(0) = a * t + b * t * t / 2 + c * t * t * t / 6;
+    return screwjet::closeMechanism(mech, guess, fixed, 1e-15, 100);
+  };
+  std::vector<Eigen::VectorXd> f;
+  for (int k = -3; k <= 3; ++k) f.push_back(closedAt(k * h));
+  auto at = [&](int k) { return f[std::size_t(k + 3)]; };
+  const Eigen::VectorXd d1 = (-at(2) + 8 * at(1) - 8 * at(-1) + at(-2)) / (12 * h);
+  const Eigen::VectorXd d2 =
+      (-at(2) + 16 * at(1) - 30 * at(0) + 16 * at(-1) - at(-2)) / (12 * h * h);
+  const Eigen::VectorXd d3 =
+      (-at(3) + 8 * at(2) - 13 * at(1) + 13 * at(-1) - 8 * at(-2) + at(-3)) / (8 * h * h * h);
+  Eigen::Matrix<double, 3, 1> inputs(a, b, c);
+  const screwjet::RowMatrixX<double> d =
+      screwjet::computeClosureDerivatives(mech, Eigen::VectorXd::Zero(7), {0}, inputs);
+  ASSERT_EQ(d.rows(), 3);
+  EXPECT_MATRIX_NEAR(d.row(0).transpose().eval(), d1, 1e-8);
+  EXPECT_MATRIX_NEAR(d.row(1).transpose().eval(), d2, 1e-7);
+  EXPECT_MATRIX_NEAR(d.row(2).transpose().eval(), d3, 1e-6);
+}
+
+TEST(ClosureDerivatives, RefuseAForwardSingularity) {
+  // The flat parallelogram with its crank driven: the passive joints are not determined.
+  const Linkage l = flatParallelogramSixBar();
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  try {
+    screwjet::computeClosureDerivatives(mech, Eigen::VectorXd::Zero(7), {0},
+                                        Eigen::Matrix<double, 1, 1>(1.0));
+    ADD_FAILURE() << "a forward singularity was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("forward (type II) singularity"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(ClosureDerivatives, RefuseInputsThatAreNotIndependent) {
+  // Crank and rocker of the same four-bar both driven: their rates are tied by the loop.
+  const Linkage l = sixBar();
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  Eigen::Matrix<double, 1, 2> rates(1.0, 1.0);
+  try {
+    screwjet::computeClosureDerivatives(mech, Eigen::VectorXd::Zero(7), {0, 3}, rates);
+    ADD_FAILURE() << "dependent inputs were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not independent"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace

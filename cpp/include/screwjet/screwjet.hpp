@@ -44,6 +44,7 @@
 #include "screwjet/algorithm/mechanism_closure.hpp"
 #include "screwjet/algorithm/local_mobility.hpp"
 #include "screwjet/algorithm/mechanism_mobility.hpp"
+#include "screwjet/algorithm/closure_derivatives.hpp"
 #include "screwjet/algorithm/newton_euler.hpp"
 #include "screwjet/algorithm/mass_matrix.hpp"
 #include "screwjet/algorithm/forward_dynamics.hpp"
