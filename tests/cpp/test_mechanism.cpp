@@ -297,4 +297,68 @@ TEST(ClosureDerivatives, RefuseInputsThatAreNotIndependent) {
   }
 }
 
+// The planar 3-RRR: base pivots, elbows, platform tips; `concurrent` puts each elbow on the
+// line through its tip and the platform centre (the distal links meet there: type II).
+Linkage threeRRR(bool concurrent) {
+  Linkage l;
+  const double base[3][2] = {{0, 0}, {2, 0}, {1, 1.8}};
+  const double elbow[3][2] = {{0.6, -0.5}, {2.5, 0.6}, {0.4, 1.9}};
+  const Vec3 centre(1.1, 0.65, 0);
+  l.screws.resize(6, 9);
+  for (int i = 0; i < 3; ++i) {
+    const double angle = 0.3 + 2.0 * M_PI * i / 3.0;
+    const Vec3 tip = centre + 0.3 * Vec3(std::cos(angle), std::sin(angle), 0);
+    Vec3 e(elbow[i][0], elbow[i][1], 0);
+    if (concurrent) e = tip + 0.8 * (tip - centre).normalized();
+    const int proximal = 2 + 2 * i, distal = 3 + 2 * i;  // the platform is body 1
+    l.joints.push_back({0, proximal});
+    l.joints.push_back({proximal, distal});
+    l.joints.push_back({distal, 1});
+    l.screws.col(3 * i) = planarRevolute(base[i][0], base[i][1]);
+    l.screws.col(3 * i + 1) = planarRevolute(e(0), e(1));
+    l.screws.col(3 * i + 2) = planarRevolute(tip(0), tip(1));
+  }
+  return l;
+}
+
+TEST(MechanismSingularities, GenericThreeRRRHasNone) {
+  const Linkage l = threeRRR(false);
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  const auto s = screwjet::classifySingularities(mech, Eigen::VectorXd::Zero(9), {0, 3, 6}, 1);
+  EXPECT_EQ(s.mobility.dof, 3);
+  EXPECT_FALSE(s.forward);
+  EXPECT_FALSE(s.inverse);
+  EXPECT_FALSE(s.configuration_space);
+  EXPECT_EQ(s.locked_mobility.first_order_dof, 0);  // rigid with its base joints locked
+}
+
+TEST(MechanismSingularities, ConcurrentDistalLinksAreAForwardSingularity) {
+  const Linkage l = threeRRR(true);
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  const auto s = screwjet::classifySingularities(mech, Eigen::VectorXd::Zero(9), {0, 3, 6}, 1);
+  EXPECT_TRUE(s.forward);
+  EXPECT_EQ(s.passive_count - s.passive_rank, 1);
+  EXPECT_EQ(s.locked_mobility.first_order_dof, 1);  // the platform turns about the centre
+  EXPECT_EQ(s.mobility.dof, 3);
+}
+
+TEST(MechanismSingularities, CrankInLineWithTheCouplerIsAnInverseSingularity) {
+  // Four-bar A B C D with A, B, C collinear: the rocker (body 3) is at its extreme position
+  // and momentarily still while the crank turns.
+  const std::vector<std::pair<int, int>> joints{{0, 1}, {1, 2}, {2, 3}, {3, 0}};
+  Mat6X screws(6, 4);
+  screws << planarRevolute(0, 0), planarRevolute(1, 0), planarRevolute(2.5, 0),
+      planarRevolute(2, 1.5);
+  const screwjet::Mechanism mech(joints, screws);
+  const auto s = screwjet::classifySingularities(mech, Eigen::VectorXd::Zero(4), {0}, 3);
+  EXPECT_TRUE(s.inverse);
+  EXPECT_FALSE(s.forward);
+  // Generic four-bar: neither.
+  screws.col(2) = planarRevolute(2.5, 0.4);
+  const screwjet::Mechanism generic(joints, screws);
+  const auto g = screwjet::classifySingularities(generic, Eigen::VectorXd::Zero(4), {0}, 3);
+  EXPECT_FALSE(g.inverse);
+  EXPECT_FALSE(g.forward);
+}
+
 }  // namespace

@@ -45,6 +45,7 @@
 #include "screwjet/algorithm/local_mobility.hpp"
 #include "screwjet/algorithm/mechanism_mobility.hpp"
 #include "screwjet/algorithm/closure_derivatives.hpp"
+#include "screwjet/algorithm/mechanism_singularities.hpp"
 #include "screwjet/algorithm/newton_euler.hpp"
 #include "screwjet/algorithm/mass_matrix.hpp"
 #include "screwjet/algorithm/forward_dynamics.hpp"

@@ -102,6 +102,25 @@ class MechanismTpl {
   /// The joints of the spanning tree (those that close no loop), increasing.
   const std::vector<int>& treeJoints() const { return tree_joints_; }
 
+  /// \brief The spanning-tree path from the ground to `body`: joints and traversal signs,
+  /// ground first (empty for the ground itself). Its chain of signed screws gives the body's
+  /// motion: C_body(q) = prod_k exp(s_k Y_k q_k) C_body(0).
+  std::pair<std::vector<int>, std::vector<int>> pathTo(int body) const {
+    if (body < 0 || body >= bodies_) {
+      internal::fail("body: expected a body number in 0..", bodies_ - 1, ", got ", body);
+    }
+    std::vector<int> joints, signs;
+    for (int b = body; b != ground_;) {
+      const int i = via_[std::size_t(b)];
+      const auto [a, c] = joints_[std::size_t(i)];
+      const int parent = a == b ? c : a;
+      joints.insert(joints.begin(), i);
+      signs.insert(signs.begin(), joints_[std::size_t(i)].first == parent ? 1 : -1);
+      b = parent;
+    }
+    return {joints, signs};
+  }
+
  private:
   // A breadth-first spanning tree from the ground; each joint left out closes one loop: the
   // tree path from the common ancestor down to a, the joint a -> b, the path from b back up.
@@ -130,6 +149,7 @@ class MechanismTpl {
         queue.push_back(w);
       }
     }
+    via_ = via;
     for (int body = 0; body < bodies_; ++body) {
       if (via[std::size_t(body)] == -2) {
         internal::fail("joints: body ", body, " is not connected to the ground (body ", ground_,
@@ -190,6 +210,7 @@ class MechanismTpl {
   std::vector<JointType> types_;
   std::vector<Loop> loops_;
   std::vector<int> tree_joints_;
+  std::vector<int> via_;  // the tree joint that reaches each body from the ground (-1: ground)
 };
 
 using Mechanism = MechanismTpl<double>;
