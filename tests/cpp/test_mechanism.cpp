@@ -361,4 +361,25 @@ TEST(MechanismSingularities, CrankInLineWithTheCouplerIsAnInverseSingularity) {
   EXPECT_FALSE(g.forward);
 }
 
+TEST(Mechanism, FromTreeClosesTheTreeWithCutJoints) {
+  // The six-bar as a tree (crank 0 -> 1 -> 2, dyad 2 -> 4 -> 5) plus two cut joints.
+  const Linkage l = sixBar();
+  // Tree joints: 0 (ground-1), 1 (1-2), 4 (2-4), 5 (4-5); cuts: 2 (2-3 with 3-0) folded as
+  // a body 3 on the ground side: tree joint 3 (ground-3), cut 2 (2-3), cut 6 (5-ground).
+  const std::vector<int> parents{-1, 0, 1, 1, -1};
+  Mat6X tree_screws(6, 5);
+  tree_screws << l.screws.col(0), l.screws.col(1), l.screws.col(4), l.screws.col(5),
+      l.screws.col(3);
+  const screwjet::Tree tree = screwjet::Tree::fromSpatial(tree_screws, parents);
+  Mat6X cut(6, 2);
+  cut << l.screws.col(2), l.screws.col(6);
+  // Tree bodies: 0 = link 1, 1 = link 2, 2 = link 4, 3 = link 5, 4 = link 3 (on ground).
+  const screwjet::Mechanism mech = screwjet::Mechanism::fromTree(tree, {{1, 4}, {3, -1}}, cut);
+  EXPECT_EQ(mech.dof(), 7);
+  EXPECT_EQ(mech.loopCount(), 2);
+  const auto m = screwjet::localMobility(mech, Eigen::VectorXd::Zero(7), 3);
+  EXPECT_EQ(m.dof, 1);
+  EXPECT_EQ(m.kind, screwjet::MobilityKind::Regular);
+}
+
 }  // namespace

@@ -15,6 +15,7 @@
 #include "screwjet/core/joint.hpp"
 #include "screwjet/core/types.hpp"
 #include "screwjet/model/loop.hpp"
+#include "screwjet/model/tree.hpp"
 
 namespace screwjet {
 
@@ -85,6 +86,45 @@ class MechanismTpl {
       types_[std::size_t(i)] = v.type;
     }
     buildLoops();
+  }
+
+  /// \brief A tree closed by cut joints: tree joint r joins body parent(r) + 1 to body r + 1
+  /// (the ground is body 0) with its spatial screw at q = 0, and closure k joins bodies
+  /// closures[k].first + 1 and closures[k].second + 1 (tree body numbers, -1 for the ground)
+  /// about closure_screws.col(k), the cut joint's spatial screw at the tree's q = 0. The tree
+  /// joints keep their numbers; closure k is joint tree.dof() + k.
+  static MechanismTpl fromTree(const TreeTpl<Scalar>& tree,
+                               const std::vector<std::pair<int, int>>& closures,
+                               const Matrix6X<Scalar>& closure_screws,
+                               const std::vector<JointType>& closure_kinds = {}) {
+    const int n = tree.dof();
+    const int c = int(closures.size());
+    if (closure_screws.cols() != c) {
+      internal::fail("closure_screws: expected shape (6, ", c, ") (one per closure), got (6, ",
+                     closure_screws.cols(), ")");
+    }
+    if (!closure_kinds.empty() && int(closure_kinds.size()) != c) {
+      internal::fail("closure_kinds: expected ", c, " kinds, got ", closure_kinds.size());
+    }
+    std::vector<std::pair<int, int>> joints;
+    Matrix6X<Scalar> screws(6, n + c);
+    std::vector<JointType> kinds;  // given only with closure_kinds (else all inferred)
+    for (int r = 0; r < n; ++r) {
+      joints.emplace_back(tree.parent(r) + 1, r + 1);
+      screws.col(r) = tree.spatialScrewsAtZero().col(r);
+      if (!closure_kinds.empty()) kinds.push_back(tree.jointType(r));
+    }
+    for (int k = 0; k < c; ++k) {
+      const auto [a, b] = closures[std::size_t(k)];
+      if (a < -1 || a >= n || b < -1 || b >= n) {
+        internal::fail("closures[", k, "]: expected tree bodies in -1..", n - 1, ", got (", a, ", ",
+                       b, ")");
+      }
+      joints.emplace_back(a + 1, b + 1);
+      screws.col(n + k) = closure_screws.col(k);
+      if (!closure_kinds.empty()) kinds.push_back(closure_kinds[std::size_t(k)]);
+    }
+    return MechanismTpl(joints, screws, 0, kinds);
   }
 
   /// Number of joints n (the length of q).
