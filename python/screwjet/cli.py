@@ -62,10 +62,11 @@ TERMINATING = tuple(
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with its errors as one line (no usage block) and exit status 2."""
+    """argparse with its errors as one line ``screwjet: error: ...`` (no usage block) and
+    exit status 2, also for a subcommand's parser."""
 
     def error(self, message):
-        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        self.exit(2, f"screwjet: error: {message} (see {self.prog} --help)\n")
 
 
 def _raise_terminated(signum, frame):
@@ -90,59 +91,154 @@ def report(robot: str, q: np.ndarray | None, max_order: int, base=None, tip=None
     return build_report(resolve(robot, base, tip), q, max_order).text
 
 
-def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
-    parser = _Parser(
-        prog="screwjet",
-        description="Kinematic report (or derivative sweep) on an embedded robot model or a URDF.",
-        epilog=f"robots: {', '.join(models.NAMES)}, or a URDF file",
-    )
+#: Options of one command that the other refuses with "--x applies to '...'" (not hidden
+#: as unknown: earlier versions had one parser for both).
+_REPORT_ONLY = ("q", "json")
+_SWEEP_ONLY = ("samples", "threads", "start", "scheduler", "shard", "resume")
+#: The options that take a value, for finding the command word among the arguments.
+_VALUED = {
+    "--base", "--tip", "--order", "--out", "--max-bytes", "--samples", "--seed", "--threads",
+    "--start", "--scheduler", "--shard",
+}  # fmt: skip
+
+
+def _common_options(parser: argparse.ArgumentParser, command: str) -> None:
     parser.add_argument(
-        "command", nargs="?", default="report", help="'report' (default, may be omitted) or 'sweep'"
-    )
-    parser.add_argument(
-        "robot", nargs="?", default=None, help="robot model name or URDF file (default: panda)"
+        "robot", nargs="?", default="panda", help="robot model name or URDF file (default: panda)"
     )
     parser.add_argument("--base", help="URDF: base link (default: the root link)")
     parser.add_argument(
         "--tip", help="URDF: tip link (default: the last link before the tree branches)"
     )
+    default = 4 if command == "report" else 3
     parser.add_argument(
-        "--order", type=int, default=None, help="highest derivative order (report: 4, sweep: 3)"
+        "--order", type=int, default=default, help=f"highest derivative order (default {default})"
     )
-    parser.add_argument("--q", type=float, nargs="+", help="joint values (default: reference pose)")
-    parser.add_argument("--out", help="report: directory for report and plots; sweep: CSV path")
-    parser.add_argument("--json", action="store_true", help="report: JSON instead of text")
-    parser.add_argument("--samples", type=int, default=None, help="sweep: configurations (100)")
-    parser.add_argument("--seed", type=int, default=0, help="sweep: random seed (0)")
-    parser.add_argument("--no-progress", action="store_true", help="sweep: no progress bar")
     parser.add_argument(
         "--max-bytes",
         type=int,
         default=DEFAULT_MAX_BYTES,
         help=f"URDF: the largest file read, in bytes (default {DEFAULT_MAX_BYTES} = 64 MiB)",
     )
-    args = parser.parse_args(argv)
-    # `screwjet panda`: a single positional that is not a command names the robot.
-    if args.command not in COMMANDS:
-        if args.robot is not None:
+
+
+def _report_parser(sub) -> None:
+    rep = sub.add_parser(
+        "report",
+        help="kinematic report at one configuration (the default command)",
+        description="The kinematic report on a robot at a configuration: pose, Jacobian, "
+        "derivative counts with a finite-difference check, norms, time derivatives along a "
+        "sample motion and the mechanism findings.",
+        epilog=f"robots: {', '.join(models.NAMES)}, or a URDF file",
+    )
+    _common_options(rep, "report")
+    rep.add_argument(
+        "--q", type=float, nargs="+", help="joint values (default: the reference pose)"
+    )
+    rep.add_argument("--out", help="directory for report.txt (or .json) and the plots")
+    rep.add_argument("--json", action="store_true", help="JSON instead of text")
+    for name in ("seed",):  # accepted and unused, as by the one parser of earlier versions
+        rep.add_argument(f"--{name}", type=int, default=0, help=argparse.SUPPRESS)
+    rep.add_argument("--no-progress", action="store_true", help=argparse.SUPPRESS)
+    for name in _SWEEP_ONLY:
+        rep.add_argument(f"--{name}", nargs="?", const=True, default=None, help=argparse.SUPPRESS)
+
+
+def _sweep_parser(sub) -> None:
+    sw = sub.add_parser(
+        "sweep",
+        help="derivative statistics over random configurations, into a file",
+        description="Derivative statistics (singular values, condition, manipulability, "
+        "per-order norms and largest entries) over random configurations within the joint "
+        "limits, streamed into a Parquet, CSV or NPZ file, on threads or a Dask cluster.",
+        epilog=f"robots: {', '.join(models.NAMES)}, or a URDF file",
+    )
+    _common_options(sw, "sweep")
+    sw.add_argument(
+        "--out",
+        help="the file: .parquet, .csv or .npz (default ./ROBOT_sweep.csv; an existing "
+        "directory gets ROBOT_sweep.csv); with --scheduler a path without these suffixes is "
+        "a Parquet dataset directory (default ./ROBOT_sweep)",
+    )
+    sw.add_argument("--samples", type=int, default=100, help="configurations (default 100)")
+    sw.add_argument("--start", type=int, default=0, help="the first sample (default 0)")
+    sw.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    sw.add_argument("--threads", type=int, default=1, help="threads of each batch call (default 1)")
+    sw.add_argument(
+        "--scheduler",
+        help="local[:N] (a local Dask cluster of N workers) or tcp://host:port (a running "
+        "one): one Parquet part per shard",
+    )
+    sw.add_argument("--shard", type=int, help="--scheduler: samples per part (default 131072)")
+    sw.add_argument(
+        "--resume", action="store_true", help="--scheduler: keep the parts already written"
+    )
+    sw.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sw.add_argument("--json", action="store_true", help=argparse.SUPPRESS)
+    sw.add_argument("--q", nargs="+", default=None, help=argparse.SUPPRESS)
+
+
+def _parser() -> _Parser:
+    parser = _Parser(
+        prog="screwjet",
+        description="Kinematic report (or derivative sweep) on an embedded robot model or a "
+        "URDF. 'screwjet ROBOT ...' is 'screwjet report ROBOT ...'.",
+        epilog=f"robots: {', '.join(models.NAMES)}, or a URDF file; "
+        "'screwjet COMMAND --help' for the options of a command",
+    )
+    parser.add_argument("--version", action="version", version=f"screwjet {_core.__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="{report,sweep}", parser_class=_Parser)
+    _report_parser(sub)
+    _sweep_parser(sub)
+    return parser
+
+
+def _positionals(argv: list[str]) -> list[int]:
+    """The indices of the positional arguments (the values of options skipped)."""
+    found, k = [], 0
+    while k < len(argv):
+        token = argv[k]
+        if token == "--":
+            found += range(k + 1, len(argv))
+            break
+        if token in _VALUED:
+            k += 2
+            continue
+        if token == "--q":  # its values: numbers, also negative ones
+            k += 1
+            while k < len(argv) and not argv[k].startswith("--") and argv[k] not in COMMANDS:
+                k += 1
+            continue
+        if not token.startswith("-") or token == "-":
+            found.append(k)
+        k += 1
+    return found
+
+
+def parse_args(argv: Sequence[str] | None) -> argparse.Namespace:
+    parser = _parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
+    found = _positionals(argv)
+    first = found[0] if found else len(argv)
+    if not any(a in ("-h", "--help", "--version") for a in argv[:first]):
+        if found and argv[first] in COMMANDS:
+            argv = [argv[first], *argv[:first], *argv[first + 1 :]]
+        elif len(found) > 1:
             parser.error(
-                f"argument command: invalid choice: {args.command!r} "
+                f"argument command: invalid choice: {argv[first]!r} "
                 f"(choose from {', '.join(repr(c) for c in COMMANDS)})"
             )
-        args.command, args.robot = "report", args.command
-    if args.robot is None:
-        args.robot = "panda"
-    if args.order is None:
-        args.order = 4 if args.command == "report" else 3
-    if args.command == "report" and args.samples is not None:
-        parser.error("--samples applies to 'sweep'")
+        else:  # `screwjet panda ...`, `screwjet --order 2`: the report
+            argv = ["report", *argv]
+    args = parser.parse_args(argv)
+    if args.command == "report":
+        for name in _SWEEP_ONLY:
+            if getattr(args, name) is not None:
+                parser.error(f"--{name} applies to 'sweep'")
     if args.command == "sweep":
-        if args.json:
-            parser.error("--json applies to 'report'")
-        if args.q is not None:
-            parser.error("--q applies to 'report'")
-        if args.samples is None:
-            args.samples = 100
+        for name in _REPORT_ONLY:
+            if getattr(args, name) not in (None, False):
+                parser.error(f"--{name} applies to 'report'")
     return args
 
 
@@ -154,7 +250,17 @@ def _run(args: argparse.Namespace) -> int:
     target = resolve(args.robot, args.base, args.tip, max_bytes=args.max_bytes)
     if args.command == "sweep":
         path = sweep(
-            target, args.samples, args.order, args.seed, args.out, progress=not args.no_progress
+            target,
+            args.samples,
+            args.order,
+            args.seed,
+            args.out,
+            progress=not args.no_progress,
+            start=args.start,
+            threads=args.threads,
+            scheduler=args.scheduler,
+            shard=args.shard,
+            resume=args.resume,
         )
         print(f"wrote {path} ({args.samples} configurations, orders 1..{args.order})")
         sys.stdout.flush()

@@ -14,7 +14,6 @@ public names gathered here:
 
 from __future__ import annotations
 
-from . import _pickling, report_target, report_text
 from .report_plots import fitted_slope, path_motion, taylor_errors, write_plots
 from .report_sweep import SAMPLE_BLOCK, sample_configurations, sweep, sweep_columns
 from .report_target import Target, resolve
@@ -45,6 +44,3 @@ __all__ = [
     "taylor_errors",
     "write_plots",
 ]
-
-# pickle, copy and deepcopy of Target and Report keep their arrays read-only (see _pickling)
-_pickling.register_dataclasses(report_target, report_text)

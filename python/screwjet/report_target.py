@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import os
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from . import _core, models
+from . import _core, _pickling, models
 from .loops import Loop
 from .safe_io import DEFAULT_MAX_BYTES
 from .urdf import MOVING_TYPES, UrdfModel, load_urdf, parse_urdf
@@ -164,3 +165,7 @@ def resolve(
 
 
 __all__ = ["Target", "resolve"]
+
+# registered here, not by screwjet.report: a process that unpickles a Target (a Dask
+# worker) imports this module and nothing else of the report
+_pickling.register_dataclasses(sys.modules[__name__])

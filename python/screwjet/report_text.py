@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _core
+from . import _core, _pickling
 from .loops import local_mobility
 from .motion_spaces import lie_closure, motion_space
 from .report_target import Target
@@ -308,3 +309,7 @@ __all__ = [
     "finite_difference_check",
     "sample_motion",
 ]
+
+# registered here, not by screwjet.report: a process that unpickles a Report (a Dask
+# worker) imports this module and nothing else of the report
+_pickling.register_dataclasses(sys.modules[__name__])

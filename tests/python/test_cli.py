@@ -369,7 +369,11 @@ class TestSweep:
         assert float(body[k][header.index("norm_body_2")]) == pytest.approx(
             np.linalg.norm(d2), rel=1e-8
         )
-        assert [p.name for p in tmp_path.iterdir()] == ["panda_sweep.csv"]  # no temp file
+        # no temp file; the run's metadata is the CSV's sidecar
+        assert sorted(p.name for p in tmp_path.iterdir()) == [
+            "panda_sweep.csv",
+            "panda_sweep.csv.meta.json",
+        ]
 
     def test_explicit_file_and_urdf(self, tmp_path):
         f = tmp_path / "arm.urdf"
