@@ -47,11 +47,22 @@ endif()
 
 include(GNUInstallDirs)
 
+# Where the headers and the CMake package go: the usual prefix layout, or inside the Python
+# package of a wheel (screwjet/include, screwjet/share/cmake/screwjet, as pybind11 does),
+# where screwjet.get_include() and screwjet.get_cmake_dir() find them.
+if(SKBUILD AND SCREWJET_BUILD_PYTHON)
+  set(_screwjet_include_dir "screwjet/include")
+  set(_screwjet_cmake_dir "screwjet/share/cmake/screwjet")
+else()
+  set(_screwjet_include_dir "${CMAKE_INSTALL_INCLUDEDIR}")
+  set(_screwjet_cmake_dir "${CMAKE_INSTALL_DATADIR}/cmake/screwjet")
+endif()
+
 add_library(screwjet INTERFACE)
 add_library(screwjet::screwjet ALIAS screwjet)
 target_include_directories(
   screwjet INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
-                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+                     $<INSTALL_INTERFACE:${_screwjet_include_dir}>)
 target_link_libraries(screwjet INTERFACE Eigen3::Eigen)
 target_compile_features(screwjet INTERFACE cxx_std_17)
 
@@ -60,7 +71,6 @@ function(screwjet_target_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
 endfunction()
 
-set(_screwjet_cmake_dir "${CMAKE_INSTALL_DATADIR}/cmake/screwjet")
 include(CMakePackageConfigHelpers)
 configure_package_config_file(cpp/cmake/screwjetConfig.cmake.in
                               "${PROJECT_BINARY_DIR}/screwjetConfig.cmake"
@@ -70,13 +80,20 @@ write_basic_package_version_file("${PROJECT_BINARY_DIR}/screwjetConfigVersion.cm
 # Build-tree package, so the consumer test finds screwjet without an install.
 export(TARGETS screwjet NAMESPACE screwjet:: FILE "${PROJECT_BINARY_DIR}/screwjetTargets.cmake")
 
-if(SCREWJET_INSTALL)
-  install(TARGETS screwjet EXPORT screwjetTargets)
-  install(DIRECTORY cpp/include/screwjet DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(EXPORT screwjetTargets NAMESPACE screwjet:: DESTINATION ${_screwjet_cmake_dir})
+if(SCREWJET_INSTALL OR (SKBUILD AND SCREWJET_BUILD_PYTHON))
+  if(SKBUILD)
+    set(_screwjet_component COMPONENT python) # the only component the wheel installs
+  else()
+    set(_screwjet_component "")
+  endif()
+  install(TARGETS screwjet EXPORT screwjetTargets ${_screwjet_component})
+  install(DIRECTORY cpp/include/screwjet DESTINATION ${_screwjet_include_dir}
+          ${_screwjet_component})
+  install(EXPORT screwjetTargets NAMESPACE screwjet:: DESTINATION ${_screwjet_cmake_dir}
+          ${_screwjet_component})
   install(FILES "${PROJECT_BINARY_DIR}/screwjetConfig.cmake"
                 "${PROJECT_BINARY_DIR}/screwjetConfigVersion.cmake"
-          DESTINATION ${_screwjet_cmake_dir})
+          DESTINATION ${_screwjet_cmake_dir} ${_screwjet_component})
 endif()
 
 if(SCREWJET_BUILD_TESTS)

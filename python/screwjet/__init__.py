@@ -67,9 +67,11 @@ from ._core import (
     vee,
 )
 from .closed_forms import twist_derivatives_closed_form
+from .install_paths import get_cmake_dir, get_include
 from .loops import CompatibilityCondition, LocalMobility, Loop, local_mobility
 from .motion_spaces import LieClosure, MotionSpace, lie_closure, motion_space
 from .singularity import SingularityEscape, singularity_escape
+from .sweeps import sweep
 from .urdf import UrdfChain, from_urdf, load_urdf, urdf_inertias
 
 # pickle, copy and deepcopy keep the result classes' arrays read-only (see _pickling)
@@ -105,6 +107,8 @@ __all__ = [
     "fk_taylor",
     "forward_dynamics",
     "from_urdf",
+    "get_cmake_dir",
+    "get_include",
     "get_memory_limit",
     "gravity_torques",
     "hat",
@@ -131,6 +135,7 @@ __all__ = [
     "set_memory_limit",
     "singularity_escape",
     "skew",
+    "sweep",
     "twist_derivatives",
     "twist_derivatives_closed_form",
     "urdf",

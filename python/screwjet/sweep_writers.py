@@ -11,6 +11,7 @@ goes to a temporary file in the same directory that is renamed when it is comple
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import math
@@ -113,6 +114,9 @@ class _Sink:
     def finish(self):
         """Write what is buffered and the file's trailer."""
 
+    def abort(self):
+        """Let go of the file's writer objects (the temporary file is removed after)."""
+
     def write(self, block: dict):
         raise NotImplementedError  # every sink overrides it
 
@@ -121,9 +125,17 @@ class _Sink:
             try:
                 self.finish()
             except BaseException as err:
+                self._abort_quietly()
                 self._writer.__exit__(type(err), err, err.__traceback__)
                 raise
+        else:
+            self._abort_quietly()
         return self._writer.__exit__(exc_type, exc, tb)
+
+    def _abort_quietly(self):
+        # the file is being thrown away: the error that got us here is the one to report
+        with contextlib.suppress(Exception):
+            self.abort()
 
 
 class CsvSink(_Sink):
@@ -192,6 +204,10 @@ class ParquetSink(_Sink):
         self._flush()
         self._parquet.close()
 
+    def abort(self):
+        self._pending = []
+        self._parquet.close()  # else its finalizer writes into the closed file
+
 
 class NpzSink(_Sink):
     """An NPZ archive streamed entry by entry: ``sample`` (N,) int64, ``values`` (N, m)
@@ -229,6 +245,10 @@ class NpzSink(_Sink):
         values = np.column_stack([block[c] for c in self.columns[1:]]).astype("<f8")
         self._written += values.shape[0]
         self._values.write(values.tobytes())
+
+    def abort(self):
+        self._values.close()
+        self._zip.close()
 
     def finish(self):
         self._values.close()
