@@ -9,8 +9,12 @@ findings. The commands:
 - ``screwjet report ROBOT_OR_URDF [--base LINK] [--tip LINK] [--order K] [--q ...]
   [--out DIR] [--json]``: the report (text, or JSON with ``--json``); with ``--out`` also
   ``report.txt`` (or ``report.json``) and the PNG plots in DIR;
-- ``screwjet sweep ROBOT_OR_URDF --samples N [--order K] [--seed S] [--out PATH]``:
-  derivative statistics over N random configurations within the joint limits, as a CSV.
+- ``screwjet sweep ROBOT_OR_URDF --samples N [--order K] [--seed S] [--start S]
+  [--threads T] [--out PATH] [--scheduler local[:N]|tcp://host:port [--shard M] [--resume]]``:
+  derivative statistics over N random configurations within the joint limits, into a
+  Parquet, CSV or NPZ file (by the suffix of PATH), or one Parquet part per shard on a Dask
+  cluster;
+- ``screwjet --version``; ``screwjet report --help``, ``screwjet sweep --help``.
 
 ROBOT is one of :data:`screwjet.models.NAMES` or a URDF file (``--max-bytes`` caps its
 size, 64 MiB by default). Exit status: 0 done; 2 for any error, printed as one line

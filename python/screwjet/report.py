@@ -9,7 +9,8 @@ public names gathered here:
   numbers as a JSON-ready dict (:mod:`.report_text`);
 - :func:`write_plots` draws the PNG figures (matplotlib, Agg backend; :mod:`.report_plots`);
 - :func:`sweep` evaluates derivative statistics over random configurations and streams
-  them into a CSV file written atomically (:mod:`.report_sweep`).
+  them into a Parquet, CSV or NPZ file written atomically (:mod:`.report_sweep`), or
+  shards them over a Dask cluster (:mod:`.sweep_dask`).
 """
 
 from __future__ import annotations
