@@ -25,9 +25,12 @@ DEFAULT_SHARD = 2**17
 
 
 def check_count(value, name: str, minimum: int) -> int:
-    """``value`` as an int >= ``minimum`` (bool refused), else a ValueError naming ``name``."""
+    """``value`` as an int >= ``minimum`` (bool refused): an ArgumentTypeError (a TypeError
+    and a ValueError) for a wrong type, a ValueError for a wrong value, naming ``name``."""
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise ValueError(f"{name}: expected an int >= {minimum}, got {type(value).__name__}")
+        raise _core.ArgumentTypeError(
+            f"{name}: expected an int >= {minimum}, got {type(value).__name__}"
+        )
     if value < minimum:
         raise ValueError(f"{name} must be at least {minimum}, got {value}")
     return int(value)

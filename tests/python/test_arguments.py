@@ -77,6 +77,9 @@ def test_the_table_covers_every_public_function():
         "from_urdf",  # urdf.py: files, tested in test_urdf
         "load_urdf",
         "urdf_inertias",
+        "get_include",  # no arguments
+        "get_cmake_dir",
+        "sweep",  # sweeps.py: files and clusters, tested in test_sweep_*
     }
     assert public - untested <= set(VALID), sorted(public - untested - set(VALID))
 

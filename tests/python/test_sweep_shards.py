@@ -195,3 +195,18 @@ def test_a_target_unpickles_in_a_process_without_the_report_modules():
     )
     assert r.returncode == 0, r.stderr.decode()
     assert r.stdout.decode().split() == ["ur5", "6"]
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"samples": True}, r"--samples: expected an int >= 1, got bool"),
+        ({"start": 1.0}, r"--start: expected an int >= 0, got float"),
+        ({"shard": "9", "scheduler": "local:1"}, r"--shard: expected an int >= 1, got str"),
+    ],
+)
+def test_a_wrong_type_is_a_type_error(tmp_path, kwargs, match):
+    args = {"robot": "ur5", "samples": 5, "order": 1, "out": tmp_path / "ds", **kwargs}
+    with pytest.raises(TypeError, match=match):
+        sj.sweep(**args)
+    assert list(tmp_path.iterdir()) == []
