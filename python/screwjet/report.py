@@ -9,12 +9,12 @@ public names gathered here:
   numbers as a JSON-ready dict (:mod:`.report_text`);
 - :func:`write_plots` draws the PNG figures (matplotlib, Agg backend; :mod:`.report_plots`);
 - :func:`sweep` evaluates derivative statistics over random configurations and streams
-  them into a CSV file written atomically (:mod:`.report_sweep`).
+  them into a Parquet, CSV or NPZ file written atomically (:mod:`.report_sweep`), or
+  shards them over a Dask cluster (:mod:`.sweep_dask`).
 """
 
 from __future__ import annotations
 
-from . import _pickling, report_target, report_text
 from .report_plots import fitted_slope, path_motion, taylor_errors, write_plots
 from .report_sweep import SAMPLE_BLOCK, sample_configurations, sweep, sweep_columns
 from .report_target import Target, resolve
@@ -45,6 +45,3 @@ __all__ = [
     "taylor_errors",
     "write_plots",
 ]
-
-# pickle, copy and deepcopy of Target and Report keep their arrays read-only (see _pickling)
-_pickling.register_dataclasses(report_target, report_text)
