@@ -147,6 +147,10 @@ double parseReal(const py::handle& obj,
   return x;
 }
 
+double parseTolerance(const py::handle& obj, const char* name) {
+  return parseReal(obj, name, 0.0, 1.0, false, false, "a real number in (0, 1)");
+}
+
 double parseFinite(const py::handle& obj, const char* name) {
   const double inf = std::numeric_limits<double>::infinity();
   return parseReal(obj, name, -inf, inf, false, false, "a finite real number");

@@ -79,6 +79,9 @@ double parseReal(const py::handle& obj,
                  bool hi_closed,
                  const std::string& expected);
 
+/// A relative tolerance: a real number in (0, 1) ("tol: expected a real number in (0, 1)").
+double parseTolerance(const py::handle& obj, const char* name = "tol");
+
 /// A finite real number (any value).
 double parseFinite(const py::handle& obj, const char* name);
 

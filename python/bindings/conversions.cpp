@@ -61,6 +61,21 @@ Matrix6X<double> screwSet(const py::handle& obj, const char* name) {
       a.data(), 6, a.shape(1));
 }
 
+Matrix6X<double> screwsOrScrew(const py::handle& obj, const char* name) {
+  Array a = asArray(obj, name);
+  if (a.ndim() == 1 && a.shape(0) == 6) return screwSet(a.reshape({6, 1}), name);
+  Matrix6X<double> screws = screwSet(a, name);
+  if (screws.cols() == 0) {
+    throw py::value_error(std::string(name) +
+                          ": expected at least one screw, got an empty set of shape (6, 0)");
+  }
+  return screws;
+}
+
+Eigen::VectorXd singleConfiguration(const py::handle& obj, int n, const char* name) {
+  return Eigen::Map<const Eigen::VectorXd>(checked(obj, {n}, name).data(), n);
+}
+
 std::vector<Matrix4<double>> poseStack(const py::handle& obj, const char* name, int n) {
   Array a = checked(obj, {n, 4, 4}, name);
   std::vector<Matrix4<double>> out(static_cast<std::size_t>(n));

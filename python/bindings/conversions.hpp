@@ -20,6 +20,10 @@ Matrix4<double> matrix4(const py::handle& obj, const char* name);
 SE3 rigidPose(const py::handle& obj, const char* name);
 /// A (6, n) array of screws as columns.
 Matrix6X<double> screwSet(const py::handle& obj, const char* name);
+/// A (6, n) array of screws with n >= 1, or a single screw (6,) as one column.
+Matrix6X<double> screwsOrScrew(const py::handle& obj, const char* name);
+/// One configuration: a finite (n,) array (no batch).
+Eigen::VectorXd singleConfiguration(const py::handle& obj, int n, const char* name = "q");
 /// A (n, 4, 4) stack of poses (validated later by the Chain factories).
 std::vector<Matrix4<double>> poseStack(const py::handle& obj, const char* name, int n);
 

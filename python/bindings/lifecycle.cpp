@@ -44,6 +44,12 @@ std::string howToBuild(const std::string& cls) {
       {"DynamicModel", "construct it with DynamicModel(chain, inertias, gravity)"},
       {"ScrewDerivatives", "get one from screwjet.screw_derivatives(...)"},
       {"FkDerivatives", "get one from screwjet.fk_derivatives(...)"},
+      {"Loop", "construct it with Loop.from_spatial(screws) or Loop(chain, screws)"},
+      {"LocalMobility", "get one from screwjet.local_mobility(...)"},
+      {"CompatibilityCondition", "get one from screwjet.local_mobility(...).conditions"},
+      {"LieClosure", "get one from screwjet.lie_closure(...)"},
+      {"MotionSpace", "get one from screwjet.motion_space(...)"},
+      {"SingularityEscape", "get one from screwjet.singularity_escape(...)"},
   };
   const auto it = how.find(cls);
   return it != how.end() ? it->second : "construct it through its constructor or factory";

@@ -4,7 +4,9 @@
 #include "lifecycle.hpp"
 
 namespace screwjet::python {
-void exposeMechanisms(py::module_& m);  // expose_mechanisms.cpp
+void exposeLoop(py::module_& m);           // expose_loop.cpp
+void exposeMotionSpaces(py::module_& m);   // expose_motion_spaces.cpp
+void exposeSingularity(py::module_& m);    // expose_singularity.cpp
 }  // namespace screwjet::python
 
 #define SCREWJET_STRINGIFY(x) #x
@@ -30,6 +32,8 @@ Conventions: screws (w, v), angular first; frames 'spatial' | 'body' | 'hybrid'.
   exposeTime(m);
   exposeTaylor(m);
   exposeDynamics(m);
-  exposeMechanisms(m);
+  exposeMotionSpaces(m);
+  exposeSingularity(m);
+  exposeLoop(m);
   guardLifecycles(m);  // last: it goes through every class bound above
 }

@@ -21,16 +21,22 @@ Conventions
 
 from __future__ import annotations
 
-from . import _pickling, conventions, loops, models, motion_spaces, singularity, urdf, urdf_parse
+from . import _pickling, conventions, models, urdf, urdf_parse
 from ._core import (
     CPP_VERSION,
     MAX_ORDER,
     Chain,
+    CompatibilityCondition,
     DynamicModel,
     FkDerivatives,
     Frame,
     Inertia,
+    LieClosure,
+    LocalMobility,
+    Loop,
+    MotionSpace,
     ScrewDerivatives,
+    SingularityEscape,
     __version__,
     ad_matrix,
     adjoint_matrix,
@@ -54,26 +60,27 @@ from ._core import (
     jacobian_derivative,
     jacobian_time_derivatives,
     lie_bracket,
+    lie_closure,
+    local_mobility,
     mass_matrix,
     mass_matrix_derivatives,
+    motion_space,
     point_derivatives,
     screw_derivatives,
     screw_taylor,
     se3_inverse,
     sea_motor_trajectory,
     set_memory_limit,
+    singularity_escape,
     skew,
     twist_derivatives,
     vee,
 )
 from .closed_forms import twist_derivatives_closed_form
-from .loops import CompatibilityCondition, LocalMobility, Loop, local_mobility
-from .motion_spaces import LieClosure, MotionSpace, lie_closure, motion_space
-from .singularity import SingularityEscape, singularity_escape
 from .urdf import UrdfChain, from_urdf, load_urdf, urdf_inertias
 
 # pickle, copy and deepcopy keep the result classes' arrays read-only (see _pickling)
-_pickling.register_dataclasses(loops, motion_spaces, singularity, urdf, urdf_parse, models)
+_pickling.register_dataclasses(urdf, urdf_parse, models)
 
 __all__ = [
     "CPP_VERSION",

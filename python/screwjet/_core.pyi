@@ -8,7 +8,7 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArgumentTypeError', 'CPP_VERSION', 'Chain', 'DynamicModel', 'FkDerivatives', 'Frame', 'Inertia', 'MAX_ORDER', 'ScrewDerivatives', 'ad_matrix', 'adjoint_matrix', 'body_poses', 'coriolis_matrix', 'derivative_index', 'entry_count', 'exp_screw', 'fk', 'fk_derivatives', 'fk_taylor', 'forward_dynamics', 'get_memory_limit', 'gravity_torques', 'hat', 'inverse_dynamics', 'inverse_dynamics_derivatives', 'inverse_dynamics_time_derivatives', 'inverse_kinematics_derivatives', 'jacobian', 'jacobian_derivative', 'jacobian_time_derivatives', 'lie_bracket', 'mass_matrix', 'mass_matrix_derivatives', 'point_derivatives', 'screw_derivatives', 'screw_taylor', 'se3_inverse', 'sea_motor_trajectory', 'set_memory_limit', 'skew', 'twist_derivatives', 'vee']
+__all__: list[str] = ['ArgumentTypeError', 'CPP_VERSION', 'Chain', 'CompatibilityCondition', 'DynamicModel', 'FkDerivatives', 'Frame', 'Inertia', 'LieClosure', 'LocalMobility', 'Loop', 'MAX_ORDER', 'MotionSpace', 'ScrewDerivatives', 'SingularityEscape', 'ad_matrix', 'adjoint_matrix', 'body_poses', 'coriolis_matrix', 'derivative_index', 'entry_count', 'exp_screw', 'fk', 'fk_derivatives', 'fk_taylor', 'forward_dynamics', 'get_memory_limit', 'gravity_torques', 'hat', 'inverse_dynamics', 'inverse_dynamics_derivatives', 'inverse_dynamics_time_derivatives', 'inverse_kinematics_derivatives', 'jacobian', 'jacobian_derivative', 'jacobian_time_derivatives', 'lie_bracket', 'lie_closure', 'local_mobility', 'mass_matrix', 'mass_matrix_derivatives', 'motion_space', 'point_derivatives', 'screw_derivatives', 'screw_taylor', 'se3_inverse', 'sea_motor_trajectory', 'set_memory_limit', 'singularity_escape', 'skew', 'twist_derivatives', 'vee']
 class ArgumentTypeError(TypeError, ValueError):
     """
     An argument of the wrong type. A TypeError, and a ValueError too for callers that catch the ValueError earlier versions raised.
@@ -348,51 +348,494 @@ class DynamicModel:
     @property
     def inertias(self) -> list[Inertia]:
         ...
-def _check_loop(screws: typing.Any, home: typing.Any, tol: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+class LieClosure:
     """
-    Private: validates a loop as the C++ Loop::fromSpatial does (raises ValueError) and
-    returns its screws as a new (6, n) float array.
-    """
-def _lie_closure(screws: typing.Any, tol: typing.Any) -> dict:
-    """
-    Private: the C++ lieClosure (MATH.md §7.3); use screwjet.lie_closure.
+    The smallest Lie subalgebra of se(3) containing a set of screws.
     
-    Returns
-    -------
-    dict with dim, basis (6, dim), kind, direction, point, pitch, normal, centre (None where they
-    do not apply) and rotation_rank.
-    """
-def _local_mobility(screws: typing.Any, q: typing.Any, order: typing.Any, tol: typing.Any, closure_tol: typing.Any) -> dict:
-    """
-    Private: the C++ localMobility (MATH.md §7.2); use screwjet.local_mobility.
+    Returned by :func:`lie_closure`. Immutable; its arrays are read-only views of the C++
+    result (no copy per access).
     
-    Returns
-    -------
-    dict with first_order_dof, dof, kind, branches (list of (n, d) arrays), rulings (n, r), kernel, cokernel,
-    conditions (tuples (order, directions, residual, satisfied, forms or None)), order, tol and
-    notes.
+    Attributes
+    ----------
+    dim : int
+        Its dimension d (0..6, never 5).
+    basis : (6, d) array
+        Orthonormal basis (Euclidean norm on the (w, v) coordinates).
+    kind : str
+        The displacement subgroup it generates (Hervé): 'identity', 'revolute', 'prismatic',
+        'helical', 'planar_translation', 'cylindrical', 'translation', 'spherical', 'planar',
+        'pseudo_planar', 'schoenflies' or 'se3'.
+    direction : (3,) array or None
+        Unit axis direction (revolute, helical, cylindrical, schoenflies) or translation
+        direction (prismatic); sign: largest component positive.
+    point : (3,) array or None
+        The point of the axis closest to the origin, w x v / |w|^2 (revolute, helical,
+        cylindrical).
+    pitch : float or None
+        h = w.v / |w|^2 of the rotation generator (revolute and planar: 0.0; helical and
+        pseudo_planar: nonzero).
+    normal : (3,) array or None
+        Unit plane normal (planar_translation, planar, pseudo_planar).
+    centre : (3,) array or None
+        The fixed point of a spherical subgroup: v_i = c x w_i for every element.
+    rotation_rank : int
+        r_w, the rank of the angular parts; dim - rotation_rank is the dimension of the
+        pure translations it contains.
+    tol : float
+        The tolerance used.
     """
-def _motion_space(chain: typing.Any, q: typing.Any, order: typing.Any, tol: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+    def __getstate__(self) -> tuple:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
+        """
+        Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    @property
+    def basis(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Orthonormal basis (6, d), read-only.
+        """
+    @property
+    def centre(self) -> numpy.typing.NDArray[numpy.float64] | None:
+        """
+        Fixed point of a spherical subgroup (3,), or None.
+        """
+    @property
+    def dim(self) -> int:
+        """
+        Dimension d of the subalgebra.
+        """
+    @property
+    def direction(self) -> numpy.typing.NDArray[numpy.float64] | None:
+        """
+        Unit axis or translation direction (3,), or None.
+        """
+    @property
+    def kind(self) -> str:
+        """
+        The displacement subgroup (Hervé).
+        """
+    @property
+    def normal(self) -> numpy.typing.NDArray[numpy.float64] | None:
+        """
+        Unit plane normal (3,), or None.
+        """
+    @property
+    def pitch(self) -> float | None:
+        """
+        Pitch of the rotation generator (float), or None.
+        """
+    @property
+    def point(self) -> numpy.typing.NDArray[numpy.float64] | None:
+        """
+        Point of the axis closest to the origin (3,), or None.
+        """
+    @property
+    def rotation_rank(self) -> int:
+        """
+        Rank r_w of the angular parts.
+        """
+    @property
+    def tol(self) -> float:
+        """
+        The tolerance used.
+        """
+class MotionSpace:
     """
-    Private: the C++ motionSpace (MATH.md §7.3); use screwjet.motion_space.
+    The span of the joint screws of a chain and their partial derivatives at q.
     
-    Returns
-    -------
-    (6, dim) array (new): an orthonormal basis of the span of S_i(q) and their derivatives.
+    Returned by :func:`motion_space`. Immutable; ``basis`` is a read-only view of the C++ result.
+    
+    Attributes
+    ----------
+    dim : int
+    basis : (6, dim) array
+        Orthonormal basis in the spatial frame.
+    order : int
+        Highest derivative order included (0: the joint screws only).
+    tol : float
     """
+    def __getstate__(self) -> tuple:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
+        """
+        Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    @property
+    def basis(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Orthonormal basis (6, dim) in the spatial frame, read-only.
+        """
+    @property
+    def dim(self) -> int:
+        """
+        Dimension of the span.
+        """
+    @property
+    def order(self) -> int:
+        """
+        Highest derivative order included.
+        """
+    @property
+    def tol(self) -> float:
+        """
+        The tolerance used.
+        """
+class SingularityEscape:
+    """
+    Second-order analysis of a (possibly) singular configuration of a serial chain.
+    
+    Returned by :func:`singularity_escape`. Immutable; its matrices are read-only views of the
+    C++ result (no copy per access), except ``forms``, a new read-only array on each access
+    (the C++ result holds the c matrices apart).
+    
+    Attributes
+    ----------
+    task : str
+        'pose' (spatial twists, 6 coordinates) or 'position' (a point, 3 coordinates).
+    rank : int
+        Rank of the spatial Jacobian (pose) or of the point's Jacobian (position).
+    directions : (6, c) or (3, c) array
+        Orthonormal basis of the complement of the image: the directions the tip cannot
+        take at first order (c = 0 at a regular configuration). Ordered by the strength
+        of their form on ker J (those with a zero form there last); a one-sided direction
+        is flipped to point to the side that can be reached (its form on ker J is >= 0).
+    forms : (c, n, n) array
+        Symmetric matrices A with Q_u(x) = x^T A x over all joint displacements x, for each
+        direction (after the flip); the boundary test uses ``kernel.T @ A @ kernel``.
+    sides : tuple of str
+        Per direction, the form on ker J (the workspace-boundary test, MATH.md §7.4):
+        'two-sided' (indefinite: both +u and -u reachable at second order), 'one-sided'
+        (semidefinite and nonzero: a workspace boundary, only +u reachable),
+        'undetermined' (zero on ker J: third order is needed), 'unreachable' (ker J = {0}:
+        every joint motion moves the tip along image J at first order, so no nearby
+        configuration moves it along +-u alone; the tip moves on a manifold of dimension
+        ``rank``).
+    kernel : (n, n - rank) array
+        Orthonormal basis of ker J.
+    full_sides : tuple of str
+        Secondary: the same classification of the form over **all** x (never
+        'unreachable'). Not a boundary test: x outside ker J also moves the tip along
+        image J, so the configurations it reaches are not on the line through the tip
+        along u. A nonzero pose form has a zero diagonal ([S_i, S_i] = 0), so it is
+        always 'two-sided' here.
+    tol : float
+    notes : tuple of str
+    """
+    def __getstate__(self) -> tuple:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
+        """
+        Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    @property
+    def directions(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Orthonormal basis (rows, c) of the complement of image J, read-only.
+        """
+    @property
+    def forms(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The forms A (c, n, n): a new read-only array on each access.
+        """
+    @property
+    def full_sides(self) -> tuple:
+        """
+        Per direction, the form over all x classified (tuple of str).
+        """
+    @property
+    def kernel(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Orthonormal basis (n, n - rank) of ker J, read-only.
+        """
+    @property
+    def notes(self) -> tuple:
+        """
+        What was approximated or needs a higher order (tuple of str).
+        """
+    @property
+    def rank(self) -> int:
+        """
+        Rank of the Jacobian.
+        """
+    @property
+    def sides(self) -> tuple:
+        """
+        Per direction, the form on ker J classified (tuple of str).
+        """
+    @property
+    def task(self) -> str:
+        """
+        'pose' or 'position'.
+        """
+    @property
+    def tol(self) -> float:
+        """
+        The tolerance used.
+        """
+class Loop:
+    """
+    A single closed loop of one-DOF joints (MATH.md §7.2).
+    
+    It holds the C++ ``screwjet::Loop`` (built once) and its chain. Build one with
+    :meth:`Loop.from_spatial`; ``Loop(chain, screws)`` takes a chain that must be the chain of
+    the screws with home = I (``Chain.from_spatial(screws, I)``, within 1e-12 of it), and keeps
+    that chain object.
+    
+    Attributes
+    ----------
+    chain : Chain
+        The serial chain through all joints, from ground back to ground (home = I): the
+        loop closes at q iff ``fk(chain, q) = I``.
+    screws : (6, n) array
+        The joint screws Y_i (w, v) in the spatial frame at the closed configuration q = 0
+        (read-only view, no copy per access).
+    n : int
+        Number of joints.
+    """
+    @staticmethod
+    def from_spatial(screws: typing.Any, home: typing.Any = None, tol: typing.Any = 1e-09) -> Loop:
+        """
+        A loop from its joint screws at a closed configuration.
+        
+        Parameters
+        ----------
+        screws : (6, n) array
+            Y_i = (w_i, v_i) in the spatial frame, one per column, in the order the loop
+            runs through the joints (ground, body 1, ..., body n - 1, ground). q = 0 is the
+            configuration they describe: exp(Y_1 q_1) ... exp(Y_n q_n) = I at q = 0, so any
+            set of screws is a closed loop at q = 0; the geometry (which configurations
+            nearby close too) is what :func:`local_mobility` analyses.
+        home : (4, 4) array, optional
+            The pose of the last body at q = 0, if the screws come from a serial chain
+            description: it must be the identity (the last body is ground).
+        tol : float
+            Tolerance of the check home = I, in (0, 1): rotation entries within tol, translation
+            within tol * max(1, the largest |v_i|).
+        
+        Raises
+        ------
+        ValueError
+            For an empty set of screws, a wrong shape, NaN/inf, screws a Chain rejects
+            (axes not of unit length, zero screws), or a home pose that is not the identity
+            ("the screws do not close the loop").
+        """
+    def __getstate__(self) -> tuple:
+        ...
+    def __init__(self, chain: typing.Any, screws: typing.Any) -> None:
+        """
+        A loop from its chain and screws, checked as from_spatial builds them.
+        
+        Raises
+        ------
+        ValueError
+            For screws from_spatial rejects, a chain that is not a screwjet Chain, has another
+            number of joints, or whose joint screws or home pose at q = 0 differ from the chain of
+            the screws with home = I.
+        """
+    def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
+        """
+        Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    @property
+    def chain(self) -> typing.Any:
+        """
+        The chain through all joints, home = I (a screwjet Chain).
+        """
+    @property
+    def n(self) -> int:
+        """
+        Number of joints.
+        """
+    @property
+    def screws(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The joint screws Y_i (6, n) at q = 0, read-only.
+        """
+class CompatibilityCondition:
+    """
+    One compatibility condition of the loop constraints (MATH.md §7.2).
+    
+    Found in ``LocalMobility.conditions``. Immutable; ``directions`` is a read-only view of the
+    C++ result, ``forms`` a new read-only array on each access.
+    
+    Attributes
+    ----------
+    order : int
+        k: the order-k constraint J q^(k) + F_k(q', ..., q^(k-1)) = 0.
+    directions : (n, m) array
+        The tangent directions q' it was evaluated on (all of ker J for the order-2 forms,
+        a candidate branch otherwise; a subspace is checked on sample directions).
+    residual : float
+        The largest relative cokernel residual |P F_k| / max(|F_k|, c^k) found, after
+        solving for the free parameters of q'', ..., q^(k-1) (c the largest joint screw
+        norm, at least 1); at order 2 on ker J, the largest entry of the forms relative to
+        the bracket size.
+    satisfied : bool
+        residual <= the tolerance (``LocalMobility.tol``).
+    forms : (c, d1, d1) array or None
+        Order 2 on ker J only: the symmetric matrices A_l of the quadratic forms
+        a -> u_l^T F_2(K a) = a^T A_l a, u_l the cokernel basis, K the ker J basis.
+    """
+    def __getstate__(self) -> tuple:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
+        """
+        Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    @property
+    def directions(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The tangent directions (n, m) it was evaluated on, read-only.
+        """
+    @property
+    def forms(self) -> numpy.typing.NDArray[numpy.float64] | None:
+        """
+        Order 2 on ker J: the forms A_l (c, d1, d1), a new read-only array on each access; None otherwise.
+        """
+    @property
+    def order(self) -> int:
+        """
+        The order k of the constraint.
+        """
+    @property
+    def residual(self) -> float:
+        """
+        The largest relative cokernel residual.
+        """
+    @property
+    def satisfied(self) -> bool:
+        """
+        residual <= tol.
+        """
+class LocalMobility:
+    """
+    Local (finite) mobility of a closed loop at a configuration.
+    
+    Returned by :func:`local_mobility`. Immutable; its matrices are read-only views of the C++
+    result (no copy per access); ``conditions`` gives new CompatibilityCondition copies on each
+    access.
+    
+    Attributes
+    ----------
+    first_order_dof : int
+        dim ker J, the first-order (instantaneous) mobility.
+    dof : int
+        The local DOF: the largest dimension of a branch (0 if rigid).
+    kind : str
+        'regular' (one branch, all of ker J, or a rigid structure with ker J = 0),
+        'bifurcation' (two or more branches), 'shaky' (dof < first_order_dof, at most one
+        branch; includes infinitesimally mobile but rigid structures, dof 0), 'cone' (the
+        local configuration space is a curved cone: a singular point that is not a union
+        of smooth branches, e.g. a single indefinite order-2 form of rank >= 3 on ker J;
+        ``dof`` is the cone's dimension, ``branches`` is empty, sampled lines in ``rulings``).
+    branches : tuple of (n, d) arrays
+        Orthonormal bases of the tangent spaces of the motion branches through q (the
+        directions q' that satisfy every compatibility condition up to ``order``).
+    rulings : (n, r) array
+        Kind 'cone' only: unit tangent lines sampled on the cone that pass every order
+        checked (r = 0 otherwise).
+    kernel : (n, first_order_dof) array
+        Orthonormal basis K of ker J.
+    cokernel : (6, 6 - rank J) array
+        Orthonormal basis of the complement of image J.
+    conditions : tuple of CompatibilityCondition
+        Every condition evaluated, by order.
+    order : int
+    tol : float
+    notes : tuple of str
+        What was approximated (see :func:`local_mobility`, Notes).
+    """
+    def __getstate__(self) -> tuple:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
+        """
+        Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    @property
+    def branches(self) -> tuple:
+        """
+        Orthonormal bases (n, d) of the branches' tangent spaces (tuple of read-only views).
+        """
+    @property
+    def cokernel(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Orthonormal basis (6, 6 - rank J) of the complement of image J, read-only.
+        """
+    @property
+    def conditions(self) -> tuple:
+        """
+        Every condition evaluated, by order (new copies on each access).
+        """
+    @property
+    def dof(self) -> int:
+        """
+        The largest dimension of a branch.
+        """
+    @property
+    def first_order_dof(self) -> int:
+        """
+        dim ker J.
+        """
+    @property
+    def kernel(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Orthonormal basis (n, first_order_dof) of ker J, read-only.
+        """
+    @property
+    def kind(self) -> str:
+        """
+        'regular', 'bifurcation', 'shaky' or 'cone'.
+        """
+    @property
+    def notes(self) -> tuple:
+        """
+        What was approximated (tuple of str).
+        """
+    @property
+    def order(self) -> int:
+        """
+        Highest order checked.
+        """
+    @property
+    def rulings(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Kind 'cone': sampled unit tangent lines (n, r), read-only.
+        """
+    @property
+    def tol(self) -> float:
+        """
+        The tolerance used.
+        """
 def _quadric_cone(forms: typing.Any, tol: typing.Any) -> tuple[list, int, str]:
     """
     Private: the common zero set of quadratic forms a^T A_l a on R^m as a union of
-    subspaces (the order-2 step of local_mobility); returns (spaces, cone_dim, note).
-    """
-def _singularity_escape(chain: typing.Any, q: typing.Any, task: typing.Any, point: typing.Any, tol: typing.Any) -> dict:
-    """
-    Private: the C++ singularityEscape (MATH.md §7.4); use screwjet.singularity_escape.
-    
-    Returns
-    -------
-    dict with rank, directions (rows, c), forms (c, n, n), sides (the forms on ker J),
-    kernel (n, n - rank), full_sides (the forms over all x) and notes.
+    subspaces (the order-2 step of local_mobility); returns (spaces, cone_dim, note), spaces a
+    list of read-only (m, d) arrays.
     """
 def ad_matrix(X: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 6]"]:
     """
@@ -661,6 +1104,123 @@ def lie_bracket(X1: typing.Any, X2: typing.Any) -> typing.Annotated[numpy.typing
     """
     Lie bracket [X1, X2] = (w1 x w2, w1 x v2 + v1 x w2) = ad(X1) X2 (MATH.md §1).
     """
+def lie_closure(screws: typing.Any, tol: typing.Any = 1e-09) -> LieClosure:
+    """
+    The smallest Lie subalgebra of se(3) containing the given screws (MATH.md §7.3).
+    
+    Parameters
+    ----------
+    screws : (6, n) array
+        Screws (w, v), one per column, n >= 1 (a single (6,) screw is accepted). Zero
+        columns are allowed (they generate nothing).
+    tol : float
+        Relative tolerance of every rank decision, in (0, 1). The input's span counts singular
+        values above ``tol * s_max`` (s_max the largest singular value of the input); a bracket of
+        two basis screws (orthonormal, so of size <= 2) adds a direction when its component
+        outside the current span exceeds ``tol``; the angular rank counts singular values of
+        the basis's angular rows above ``tol``; a pitch counts as zero when
+        ``|h| <= tol * max(1, |v| / |w|)``. Input that is exact up to rounding needs nothing;
+        for noisy screws set ``tol`` well above the noise (e.g. noise 1e-6: tol 1e-4). The
+        Euclidean norm of (w, v) mixes angle and length: use lengths of order 1 (e.g. metres
+        for a robot arm) or rescale them.
+    
+    Returns
+    -------
+    LieClosure
+        ``dim``, the orthonormal ``basis`` (6, dim), ``kind`` and the parameters of the
+        subgroup (see :class:`LieClosure`).
+    
+    Raises
+    ------
+    ValueError
+        For input that is not a (6, n) array with n >= 1, contains NaN/inf, or for a bad tol;
+        and if the numerical closure is no subalgebra (dimension 5, or an angular rank of 2),
+        which only happens when tol does not fit the noise of the input.
+    
+    Notes
+    -----
+    Method: an orthonormal basis of the span (SVD), then the brackets
+    ``[X1, X2] = (w1 x w2, w1 x v2 + v1 x w2)`` (MATH.md §1) of all basis pairs are added and
+    the basis recomputed, until the dimension stops growing (at most six rounds).
+    Classification by d and the rank r_w of the angular parts (d - r_w pure translations):
+    
+    - d = 0: identity; d = 1: prismatic (r_w = 0), else revolute or helical by the pitch
+      h = w.v / |w|^2, axis point w x v / |w|^2;
+    - d = 2: planar_translation (r_w = 0, normal t1 x t2) or cylindrical (r_w = 1);
+    - d = 3: translation (r_w = 0), spherical (r_w = 3, centre c with v_i = c x w_i), planar
+      or pseudo_planar (r_w = 1: the rotation generator modulo the translations has zero or
+      nonzero pitch);
+    - d = 4: schoenflies (r_w = 1, the direction of its rotations); d = 6: se3.
+    """
+def local_mobility(loop: typing.Any, q: typing.Any, order: typing.Any = 3, tol: typing.Any = 1e-08, closure_tol: typing.Any = 1e-09) -> LocalMobility:
+    """
+    Higher-order local mobility of a single closed loop at q (MATH.md §7.2).
+    
+    Parameters
+    ----------
+    loop : Loop
+    q : (n,) array
+        A closed configuration: fk(loop.chain, q) = I within ``closure_tol``.
+    order : int
+        Highest order of the loop constraints to check, 1..screwjet.MAX_ORDER + 1 (default 3).
+    tol : float
+        Relative tolerance of every decision, in (0, 1): rank of J (singular values above
+        ``tol * s_max``), vanishing of the order-2 forms (relative to the size of the
+        brackets max_ij |S_i||S_j|), and of the cokernel residuals |P F_k| relative to
+        max(|F_k|, c^k) (c the largest joint screw norm, at least 1).
+    closure_tol : float
+        Rotation entries of fk(q) within closure_tol of I, translation within
+        closure_tol * max(1, largest |v_i|).
+    
+    Returns
+    -------
+    LocalMobility
+        ``first_order_dof``, ``dof``, ``kind``, ``branches``, the bases ``kernel`` and
+        ``cokernel`` and the ``conditions`` evaluated at each order.
+    
+    Raises
+    ------
+    ValueError
+        If loop is not a Loop, q has the wrong shape or NaN/inf, q does not close the loop,
+        order/tol are out of range, the Jacobian overflows to inf/NaN, the forms exceed
+        ``screwjet.set_memory_limit``, or a search over more than 8 dimensions is needed.
+    
+    Notes
+    -----
+    With K (n, d1) a basis of ker J and u_l (l = 1..c) a basis of the complement of
+    image J:
+    
+    1. **Order 2.** The quadratic forms a -> u_l^T F_2(K a), F_2(x) = sum_{j<i} [S_j, S_i]
+       x_j x_i (MATH.md §6, equal to ``twist_derivatives(chain, [q, x, 0])[1]``). If they
+       all vanish the whole ker J passes order 2; d1 = 1 and a nonzero form: rigid;
+       d1 = 2: the exact common real root lines of the binary forms; d1 >= 3: the common
+       zero set as a union of subspaces, found by least squares on the unit sphere from
+       deterministic starts and merged where all forms vanish on the span (polarization).
+    2. **Orders 3..order**, per candidate (each direction of a subspace candidate is checked
+       on sample directions): q'' = -J^+ F_2(x) + K z_2 and the order-3 condition
+       P F_3(x, q'') = 0 is affine in z_2; its linear part comes from evaluating it at the
+       unit vectors (exact, the map being affine), and it is solvable iff the residual of the
+       least-squares solution vanishes. Higher orders likewise with the newest parameter;
+       when the minimum-norm choices of the earlier ones leave a residual, all parameters
+       are solved for jointly (the conditions are polynomial in them) by nonlinear least
+       squares (Levenberg-Marquardt) before a failure is declared. A subspace candidate that
+       fails is searched for directions that pass (least squares on its unit sphere, then
+       merging). A single independent nonzero form B (d1 >= 3) is solved exactly by its
+       eigenvalues: definite: rigid at order 2; semidefinite: its kernel; indefinite of rank 2:
+       two hyperplanes; indefinite of rank >= 3: an irreducible curved cone of dimension
+       d1 - 1 (kind 'cone'), whose sampled rulings are checked at the higher orders. Two or
+       more independent forms need the sphere search, whose cost grows like d1^5: refused
+       (ValueError) for d1 > 8, as is the search of a failing candidate of dimension > 8.
+    3. Kind: regular (a single branch, all of ker J), bifurcation (two or more branches),
+       shaky (dof < first_order_dof, at most one branch), cone (a curved cone).
+    
+    Limits: a branch passing every order up to ``order`` is reported as mobile, a
+    necessary condition (a loop rigid at order ``order + 1`` or beyond is reported mobile:
+    raise ``order``); for d1 >= 3 and for subspace candidates failing at order >= 3 the
+    zero set is found by sampling and local search, so a branch whose tangent set is a
+    curved cone (not a finite union of subspaces) is reported as the sampled lines it
+    contains, with a note; a subspace is accepted when its sample directions pass.
+    """
 def mass_matrix(model: typing.Any, q: typing.Any, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
     """
     Joint-space mass (inertia) matrix M(q) = sum_r J_r^T M_r J_r (MATH.md §7.5).
@@ -703,6 +1263,46 @@ def mass_matrix_derivatives(model: typing.Any, q: typing.Any, order: typing.Any 
     d_a M_ij = sum_r sum_{g subset of a} mult(g) (d_g J_{r,i})^T M_r d_{a-g} J_{r,j}, with the
     body-frame derivatives d_g J_{r,i} = [[[J_{r,i}, J_{r,g_1}], ...], J_{r,g_u}] (nonzero for
     i < g_1 <= ... <= g_u <= r; MATH.md §4). d_a M_ij = 0 unless min(a) > min(i, j).
+    """
+def motion_space(chain: typing.Any, q: typing.Any, order: typing.Any, tol: typing.Any = 1e-09) -> MotionSpace:
+    """
+    The span of the joint screws and their partial derivatives up to ``order`` at q.
+    
+    Parameters
+    ----------
+    chain : Chain
+    q : (n,) array
+    order : int
+        0..screwjet.MAX_ORDER: the spatial joint screws S_i(q) and every
+        ``d^v S_i / dq_b1..dq_bv = [S_b1, [S_b2, ... [S_bv, S_i]]]`` (b_v < i, MATH.md §4)
+        with v <= order.
+    tol : float
+        Relative tolerance in (0, 1): singular values above ``tol * s_max`` count.
+    
+    Returns
+    -------
+    MotionSpace
+        ``dim`` and an orthonormal ``basis`` (6, dim) in the spatial frame.
+    
+    Raises
+    ------
+    ValueError
+        For a wrong q, order or tol, screws or derivatives that overflow to inf/NaN at q, or a
+        workspace over ``screwjet.set_memory_limit``.
+    
+    Notes
+    -----
+    The span of all derivatives (order -> infinity) is the span of the joint screws
+    S_i(q + dq) over a neighbourhood of q (they are analytic in q), i.e. of every twist the
+    chain can have near q. It lies in the Lie closure of the joint screws
+    (:func:`lie_closure`), but can be smaller: the partial derivatives of S_i only contain
+    brackets with screws of earlier joints on the left (``[S_b1, ... [S_bv, S_i]]``,
+    b < i), whereas the closure contains every nested bracket, such as
+    ``[S_1, [S_0, S_1]]``: the closure describes all products of the joint exponentials in
+    any order and any number of factors, a chain only one ordered product. Two skew
+    revolute axes: motion space of dimension 4 (S_0, S_1, [S_0, S_1], [S_0, [S_0, S_1]];
+    ad(S_0)^3 = -ad(S_0) for a unit revolute, so higher orders add nothing) against a
+    closure of dimension 6 (se3).
     """
 def point_derivatives(chain: typing.Any, qs: typing.Any, point: typing.Any = None, body: typing.Any = None, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -800,6 +1400,60 @@ def sea_motor_trajectory(model: typing.Any, qs: typing.Any, stiffness: typing.An
 def set_memory_limit(bytes: typing.Any) -> None:
     """
     Sets the byte limit checked before allocating derivative workspaces and dense tensors.
+    """
+def singularity_escape(chain: typing.Any, q: typing.Any, task: typing.Any = 'pose', point: typing.Any = None, tol: typing.Any = 1e-09) -> SingularityEscape:
+    """
+    Directions the tip cannot take at first order, and whether second order reaches them.
+    
+    Parameters
+    ----------
+    chain : Chain
+    q : (n,) array
+    task : {'pose', 'position'}
+        'pose': the spatial twist of the tip, J the spatial Jacobian (6, n);
+        'position': a point fixed on the tip, J its (3, n) Jacobian.
+    point : (3,) array, optional
+        The point in the tip's frame (position task only; default: the tip origin).
+    tol : float
+        Relative tolerance in (0, 1): rank of J (singular values above ``tol * s_max``); a
+        form is zero, or an eigenvalue of it counts as nonzero, relative to ``tol`` times the
+        size of the second-order terms (pose: max_ij |S_i||S_j|; position: the largest of
+        |D^2 p| and the columns of J).
+    
+    Returns
+    -------
+    SingularityEscape
+        ``rank``, ``directions`` (a basis of the complement of image J), ``forms``, ``kernel``,
+        ``sides`` (the forms on ker J: the boundary test) and ``full_sides`` (over all x).
+    
+    Raises
+    ------
+    ValueError
+        For an unknown task, a point with the pose task or of the wrong shape, a wrong q,
+        NaN/inf, a bad tol, a Jacobian or Hessian that overflows to inf/NaN at q, or forms
+        and workspaces over ``screwjet.set_memory_limit``.
+    
+    Notes
+    -----
+    For u orthogonal to image J and any joint motion q + t x + (t^2 / 2) y + O(t^3), the
+    u-component of the tip's displacement is (t^2 / 2) Q_u(x) + O(t^3) because u^T J y = 0:
+    
+    - pose: the displacement log(f(q(t)) f(q)^-1) = t J x + (t^2 / 2)(J y + F_2(x)) + O(t^3)
+      with F_2(x) = sum_{j<i} [S_j, S_i] x_j x_i (MATH.md §6, §7.4), so
+      Q_u(x) = u^T F_2(x), A = sym(u^T [S_j, S_i]) for j < i;
+    - position: p(q(t)) = p + t J x + (t^2 / 2)(J y + D^2 p[x, x]) + O(t^3), Q_u(x) =
+      u . D^2 p[x, x] with the point's Hessian D^2 p from ``fk_derivatives(chain, q, 2)``
+      (d^2 f / dq_a dq_b = hat(S_a) hat(S_b) f, a <= b, MATH.md §5).
+    
+    The tip reaches a point p + s u (s small) without moving along image J only with x in
+    ker J, so ``sides`` classifies Q_u on ker J (MATH.md §7.4). Example: a planar 2R arm
+    with links 2 and 1 folded at q = (0, pi) has its tip on the inner workspace circle of
+    radius 1: 'one-sided', the direction pointing away from the centre; stretched, the tip
+    can move inward only. The form over all x (``full_sides``) is kept for reference: its
+    sign pattern mixes in motions along image J and says nothing about the boundary. The
+    basis of the complement is rotated by the right singular vectors of the linear map
+    u -> K^T A_u K (u -> A_u when ker J = {0}), so directions whose restricted form
+    vanishes (which need third order) come last, separate from the others.
     """
 def skew(w: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """

@@ -1,4 +1,4 @@
-"""Pickling of the Python result classes (Loop, LocalMobility, LieClosure, UrdfChain, ...).
+"""Pickling of the Python result classes (UrdfChain, UrdfModel, ModelInfo, ...).
 
 They are frozen dataclasses whose arrays are read-only. The default pickling (which
 copy.copy and copy.deepcopy use too) would give the arrays back writeable and skip the

@@ -20,8 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._core import Chain
-from .loops import Loop
+from ._core import Chain, Loop
 
 _DEG = math.pi / 180
 _INCH = 0.0254

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from . import _core, models
-from .loops import Loop
+from ._core import Loop
 from .safe_io import DEFAULT_MAX_BYTES
 from .urdf import MOVING_TYPES, UrdfModel, load_urdf, parse_urdf
 

@@ -8,10 +8,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _core
-from .loops import local_mobility
-from .motion_spaces import lie_closure, motion_space
+from ._core import lie_closure, local_mobility, motion_space, singularity_escape
 from .report_target import Target
-from .singularity import singularity_escape
 
 #: The finite-difference check uses dense tensors; it is skipped above this size per tensor.
 FD_CHECK_BYTES = 64 * 2**20

@@ -175,6 +175,7 @@ def _valid_members():
             sj.DynamicModel,
             {"chain": CHAIN, "inertias": MODEL.inertias, "gravity": [0.0, 0.0, -9.81]},
         ),
+        "Loop": (sj.Loop, {"chain": LOOP.chain, "screws": SCREWS}),
         "ScrewDerivatives.dense": (SCREW_DERIVATIVES.dense, {"max_bytes": 1e6}),
         "FkDerivatives.dense": (FK_DERIVATIVES.dense, {"max_bytes": 1e6}),
     }

@@ -184,7 +184,15 @@ def test_q_with_one_entry_too_many_is_refused(name):
 
 
 @pytest.mark.parametrize(
-    ("name", "arg"), [("fk", "chain"), ("mass_matrix", "model"), ("DynamicModel", "chain")]
+    ("name", "arg"),
+    [
+        ("fk", "chain"),
+        ("mass_matrix", "model"),
+        ("DynamicModel", "chain"),
+        ("local_mobility", "loop"),
+        ("Loop", "chain"),
+        ("motion_space", "chain"),
+    ],
 )
 @pytest.mark.parametrize("value", [None, "chain", np.zeros(3), MODEL])
 def test_object_arguments_are_named(name, arg, value):
@@ -358,6 +366,9 @@ def test_size_errors_report_the_true_count(restore_memory_limit):
 
 
 # Finite but extreme inputs: finite results or a ValueError naming the overflow.
+MECHANISM_RESULTS = {"LieClosure", "MotionSpace", "LocalMobility", "SingularityEscape"}
+
+
 def _finite_or_overflow(call):
     try:
         result, message = call(), None
@@ -368,8 +379,9 @@ def _finite_or_overflow(call):
         return
     if result is None:
         return
-    if hasattr(result, "__dataclass_fields__"):  # the mechanism records: their arrays
-        result = tuple(v for v in vars(result).values() if isinstance(v, np.ndarray))
+    if type(result).__name__ in MECHANISM_RESULTS:  # their array properties
+        values = (getattr(result, p) for p in dir(type(result)) if not p.startswith("_"))
+        result = tuple(v for v in values if isinstance(v, np.ndarray))
     arrays = result if isinstance(result, tuple) else (result,)
     for a in arrays:
         values = getattr(a, "values", a)

@@ -41,7 +41,19 @@ def bare(name):
 
 
 def test_every_bound_class_is_covered():
-    assert BOUND == ["Chain", "DynamicModel", "FkDerivatives", "Inertia", "ScrewDerivatives"]
+    assert BOUND == [
+        "Chain",
+        "CompatibilityCondition",
+        "DynamicModel",
+        "FkDerivatives",
+        "Inertia",
+        "LieClosure",
+        "LocalMobility",
+        "Loop",
+        "MotionSpace",
+        "ScrewDerivatives",
+        "SingularityEscape",
+    ]
 
 
 DUNDERS = ("__repr__", "__len__", "__getstate__", "__reduce__")
@@ -91,6 +103,10 @@ def test_functions_taking_an_uninitialised_object_raise():
             call()
     with pytest.raises(TypeError, match="Inertia was not initialised"):
         sj.DynamicModel(chain(), [inertia(), bare("Inertia"), inertia()])
+    with pytest.raises(TypeError, match="Loop was not initialised"):
+        sj.local_mobility(bare("Loop"), np.zeros(4))
+    with pytest.raises(TypeError, match="Chain was not initialised"):
+        sj.Loop(bare("Chain"), Y)
 
 
 def test_every_function_survives_uninitialised_arguments():
@@ -132,8 +148,12 @@ def test_python_subclass_with_base_init_works():
 
 @pytest.mark.parametrize(
     ("obj", "args"),
-    [(inertia, (2.0, [0, 0, 0], np.eye(3))), (model, (chain(), [inertia()] * 3))],
-    ids=["Inertia", "DynamicModel"],
+    [
+        (inertia, (2.0, [0, 0, 0], np.eye(3))),
+        (model, (chain(), [inertia()] * 3)),
+        (sj.models.four_bar, (sj.models.bennett().chain, sj.models.bennett().screws)),
+    ],
+    ids=["Inertia", "DynamicModel", "Loop"],
 )
 def test_init_twice_is_refused(obj, args):
     o = obj()
@@ -152,6 +172,14 @@ def test_setstate_twice_is_refused(name):
         "DynamicModel": model,
         "ScrewDerivatives": lambda: sj.screw_derivatives(chain(), Q, 2),
         "FkDerivatives": lambda: sj.fk_derivatives(chain(), Q, 2),
+        "Loop": sj.models.bennett,
+        "LocalMobility": lambda: sj.local_mobility(sj.models.bennett(), np.zeros(4)),
+        "CompatibilityCondition": lambda: sj.local_mobility(
+            sj.models.bennett(), np.zeros(4)
+        ).conditions[0],
+        "LieClosure": lambda: sj.lie_closure(Y),
+        "MotionSpace": lambda: sj.motion_space(chain(), Q, 2),
+        "SingularityEscape": lambda: sj.singularity_escape(chain(), Q),
     }[name]
     o = make()
     other = bare(name)
@@ -186,9 +214,20 @@ def test_results_outlive_their_chain_and_model():
     assert sj.fk(own, Q).shape == (4, 4)
 
 
-def test_python_result_made_by_new_raises_not_crashes():
-    loop = sj.Loop.__new__(sj.Loop)
-    with pytest.raises(AttributeError):
-        _ = loop.n
-    with pytest.raises(AttributeError):
-        sj.local_mobility(loop, np.zeros(4))
+def test_mechanism_results_outlive_their_loop_and_chain():
+    loop = sj.models.bennett()
+    m = sj.local_mobility(loop, np.zeros(4))
+    screws, kernel = loop.screws, m.kernel  # views of the C++ results, kept alive by them
+    expected_screws, expected_kernel = screws.copy(), kernel.copy()
+    del loop, m
+    gc.collect()
+    assert screws.tobytes() == expected_screws.tobytes()
+    assert kernel.tobytes() == expected_kernel.tobytes()
+
+
+def test_mechanism_arrays_cannot_be_made_writeable():
+    m = sj.local_mobility(sj.models.bennett(), np.zeros(4))
+    for a in (m.kernel, m.cokernel, m.rulings, *m.branches, sj.models.bennett().screws):
+        assert not a.flags.writeable
+        with pytest.raises(ValueError, match="WRITEABLE"):
+            a.flags.writeable = True

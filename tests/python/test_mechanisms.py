@@ -13,8 +13,6 @@ import math
 import numpy as np
 import pytest
 import screwjet as sj
-from screwjet import loops, singularity
-from screwjet import motion_spaces as lc
 
 Z = np.array([0.0, 0.0, 1.0])
 
@@ -62,9 +60,9 @@ def rot(axis, angle) -> np.ndarray:
 # ---------------------------------------------------------------------------
 
 
-def planar_loop(points) -> loops.Loop:
+def planar_loop(points) -> sj.Loop:
     """Loop ground - joint 0 - body 1 - joint 1 - ... - joint n-1 - ground, revolute about z."""
-    return loops.Loop.from_spatial(np.column_stack([rev(Z, [x, y, 0.0]) for x, y in points]))
+    return sj.Loop.from_spatial(np.column_stack([rev(Z, [x, y, 0.0]) for x, y in points]))
 
 
 def relative_angles(points, ref) -> np.ndarray:
@@ -109,48 +107,48 @@ def tangent(motion, ref, h=1e-6) -> np.ndarray:
 
 class TestLieClosure:
     def test_single_joints(self):
-        r = lc.lie_closure(rev(Z, [1.0, 2.0, 5.0]))
+        r = sj.lie_closure(rev(Z, [1.0, 2.0, 5.0]))
         assert (r.kind, r.dim, r.pitch) == ("revolute", 1, 0.0)
         np.testing.assert_allclose(r.direction, Z, atol=1e-12)
         np.testing.assert_allclose(r.point, [1, 2, 0], atol=1e-12)  # foot of the perpendicular
-        h = lc.lie_closure(helical([0, 1, 0], [3.0, 0, 0], 0.25))
+        h = sj.lie_closure(helical([0, 1, 0], [3.0, 0, 0], 0.25))
         assert h.kind == "helical"
         assert h.pitch == pytest.approx(0.25)
         np.testing.assert_allclose(h.point, [3, 0, 0], atol=1e-12)
-        p = lc.lie_closure(prism([0, 0, -2]))
+        p = sj.lie_closure(prism([0, 0, -2]))
         assert p.kind == "prismatic"
         np.testing.assert_allclose(p.direction, Z, atol=1e-12)
-        zero = lc.lie_closure(np.zeros((6, 2)))
+        zero = sj.lie_closure(np.zeros((6, 2)))
         assert (zero.kind, zero.dim, zero.basis.shape) == ("identity", 0, (6, 0))
 
     def test_planar_and_schoenflies(self):
         two = np.column_stack([rev(Z, [0, 0, 0]), rev(Z, [1.0, 0.5, 0])])
-        r = lc.lie_closure(two)
+        r = sj.lie_closure(two)
         assert (r.kind, r.dim, r.rotation_rank, r.pitch) == ("planar", 3, 1, 0.0)
         np.testing.assert_allclose(r.normal, Z, atol=1e-12)
         # a revolute and a translation normal to it generate the planar group too
-        assert lc.lie_closure(np.column_stack([rev(Z, [2, 0, 0]), prism([1, 1, 0])])).kind == (
+        assert sj.lie_closure(np.column_stack([rev(Z, [2, 0, 0]), prism([1, 1, 0])])).kind == (
             "planar"
         )
         scara = np.column_stack([rev(Z, [0, 0, 0]), rev(Z, [0.4, 0, 0]), prism(Z)])
-        s = lc.lie_closure(scara)
+        s = sj.lie_closure(scara)
         assert (s.kind, s.dim) == ("schoenflies", 4)
         np.testing.assert_allclose(s.direction, Z, atol=1e-12)
 
     def test_cylindrical_and_translations(self):
-        c = lc.lie_closure(np.column_stack([rev([1, 0, 0], [0, 2.0, 1.0]), prism([-1, 0, 0])]))
+        c = sj.lie_closure(np.column_stack([rev([1, 0, 0], [0, 2.0, 1.0]), prism([-1, 0, 0])]))
         assert (c.kind, c.dim) == ("cylindrical", 2)
         np.testing.assert_allclose(c.direction, [1, 0, 0], atol=1e-12)
         np.testing.assert_allclose(c.point, [0, 2, 1], atol=1e-12)
-        pt = lc.lie_closure(np.column_stack([prism([1, 0, 0]), prism([1, 1, 0])]))
+        pt = sj.lie_closure(np.column_stack([prism([1, 0, 0]), prism([1, 1, 0])]))
         assert (pt.kind, pt.dim) == ("planar_translation", 2)
         np.testing.assert_allclose(pt.normal, Z, atol=1e-12)
-        t3 = lc.lie_closure(np.column_stack([prism([1, 0, 0]), prism([1, 1, 0]), prism([1, 1, 1])]))
+        t3 = sj.lie_closure(np.column_stack([prism([1, 0, 0]), prism([1, 1, 0]), prism([1, 1, 1])]))
         assert (t3.kind, t3.dim) == ("translation", 3)
 
     def test_pseudo_planar(self):
         screws = np.column_stack([helical(Z, [0.3, 0, 0], 0.1), prism([1, 0, 0])])
-        r = lc.lie_closure(screws)  # [H, t_x] = z x t_x = t_y: two translations in the plane
+        r = sj.lie_closure(screws)  # [H, t_x] = z x t_x = t_y: two translations in the plane
         assert (r.kind, r.dim) == ("pseudo_planar", 3)
         assert r.pitch == pytest.approx(0.1)
         np.testing.assert_allclose(r.normal, Z, atol=1e-12)
@@ -158,13 +156,13 @@ class TestLieClosure:
     def test_spherical(self):
         c = np.array([1.0, -2.0, 0.5])
         screws = np.column_stack([rev([1, 0, 0], c), rev([0, 1, 1], c)])  # two axes meet in c
-        r = lc.lie_closure(screws)
+        r = sj.lie_closure(screws)
         assert (r.kind, r.dim) == ("spherical", 3)
         np.testing.assert_allclose(r.centre, c, atol=1e-10)
 
     def test_skew_revolutes_generate_se3(self):
         screws = np.column_stack([rev(Z, [0, 0, 0]), rev([1, 0, 0.3], [0, 1.0, 0])])
-        r = lc.lie_closure(screws)
+        r = sj.lie_closure(screws)
         assert (r.kind, r.dim) == ("se3", 6)
         np.testing.assert_allclose(r.basis.T @ r.basis, np.eye(6), atol=1e-12)
 
@@ -178,7 +176,7 @@ class TestLieClosure:
             (np.column_stack([rev([0, 0, 1], c), rev([1, 0, 1], c), rev([0, 1, 0], c)]), "centre"),
             (np.column_stack([rev(Z, [1, 1, 0]), prism(Z)]), "point"),
         ):
-            a, b = lc.lie_closure(screws), lc.lie_closure(Ad @ screws)
+            a, b = sj.lie_closure(screws), sj.lie_closure(Ad @ screws)
             assert a.kind == b.kind
             pa = getattr(a, key)
             moved = T[:3, :3] @ pa + T[:3, 3]
@@ -191,11 +189,11 @@ class TestLieClosure:
     def test_noisy_input(self, rng):
         planar = np.column_stack([rev(Z, [0, 0, 0]), rev(Z, [1.0, 0.5, 0]), rev(Z, [0, 1, 0])])
         noisy = planar + 1e-13 * rng.standard_normal(planar.shape)
-        assert lc.lie_closure(noisy).kind == "planar"
+        assert sj.lie_closure(noisy).kind == "planar"
         noisy = planar + 1e-6 * rng.standard_normal(planar.shape)
-        assert lc.lie_closure(noisy, tol=1e-4).kind == "planar"
+        assert sj.lie_closure(noisy, tol=1e-4).kind == "planar"
         # with a tolerance below the noise the noise itself spans new directions
-        assert lc.lie_closure(noisy, tol=1e-12).dim > 3
+        assert sj.lie_closure(noisy, tol=1e-12).dim > 3
 
     @pytest.mark.parametrize(
         ("bad", "msg"),
@@ -209,12 +207,12 @@ class TestLieClosure:
     )
     def test_bad_input(self, bad, msg):
         with pytest.raises(ValueError, match=msg):
-            lc.lie_closure(bad)
+            sj.lie_closure(bad)
 
     @pytest.mark.parametrize("tol", [0.0, -1e-3, 1.5, np.nan, "x"])
     def test_bad_tol(self, tol):
         with pytest.raises(ValueError, match="tol: expected a real number in"):
-            lc.lie_closure(rev(Z, [0, 0, 0]), tol=tol)
+            sj.lie_closure(rev(Z, [0, 0, 0]), tol=tol)
 
 
 class TestMotionSpace:
@@ -222,11 +220,11 @@ class TestMotionSpace:
         Y = np.column_stack([rev(Z, [0, 0, 0]), rev([1, 0, 0.3], [0, 1.0, 0])])
         chain = sj.Chain.from_spatial(Y, np.eye(4))
         q = np.array([0.3, -0.7])
-        dims = [lc.motion_space(chain, q, k).dim for k in range(5)]
+        dims = [sj.motion_space(chain, q, k).dim for k in range(5)]
         # S_0, S_1; + [S_0, S_1]; + [S_0, [S_0, S_1]]; ad(S_0)^3 = -ad(S_0): nothing new
         assert dims == [2, 3, 4, 4, 4]
-        assert lc.lie_closure(sj.jacobian(chain, q)).dim == 6
-        ms = lc.motion_space(chain, q, 3)
+        assert sj.lie_closure(sj.jacobian(chain, q)).dim == 6
+        ms = sj.motion_space(chain, q, 3)
         np.testing.assert_allclose(ms.basis.T @ ms.basis, np.eye(4), atol=1e-12)
         # the span holds the screws at nearby configurations (its meaning)
         for dq in ([0.2, 0.1], [-0.4, 0.3]):
@@ -236,18 +234,18 @@ class TestMotionSpace:
     def test_planar_chain_stays_planar(self):
         Y = np.column_stack([rev(Z, [0, 0, 0]), rev(Z, [1, 0, 0]), rev(Z, [2, 0.5, 0])])
         chain = sj.Chain.from_spatial(Y, np.eye(4))
-        assert lc.motion_space(chain, [0.1, 0.2, 0.3], 4).dim == 3
+        assert sj.motion_space(chain, [0.1, 0.2, 0.3], 4).dim == 3
 
     def test_bad_input(self):
         chain = sj.Chain.from_spatial(rev(Z, [0, 0, 0]).reshape(6, 1), np.eye(4))
         with pytest.raises(
             ValueError, match=r"order: expected an int in 0..8 \(screwjet.MAX_ORDER\), got 9"
         ):
-            lc.motion_space(chain, [0.0], sj.MAX_ORDER + 1)
+            sj.motion_space(chain, [0.0], sj.MAX_ORDER + 1)
         with pytest.raises(ValueError, match=r"q: expected shape \(1,\)"):
-            lc.motion_space(chain, [0.0, 1.0], 1)
+            sj.motion_space(chain, [0.0, 1.0], 1)
         with pytest.raises(ValueError, match=r"expected a screwjet\.Chain"):
-            lc.motion_space("chain", [0.0], 1)
+            sj.motion_space("chain", [0.0], 1)
 
 
 # ---------------------------------------------------------------------------
@@ -267,7 +265,7 @@ class TestPlanarLoops:
 
         phi0 = 1.1
         ref = pose(phi0)
-        m = loops.local_mobility(planar_loop(ref), np.zeros(4), order=4)
+        m = sj.local_mobility(planar_loop(ref), np.zeros(4), order=4)
         assert (m.kind, m.first_order_dof, m.dof, len(m.branches)) == ("regular", 1, 1, 1)
         assert same_line(m.branches[0], tangent(lambda t: pose(phi0 + t), ref), 1e-8)
         assert all(c.satisfied for c in m.conditions)
@@ -283,7 +281,7 @@ class TestPlanarLoops:
             return np.array([A, B, C, D, E])
 
         ref = pose(1.2, 1.9)
-        m = loops.local_mobility(planar_loop(ref), np.zeros(5), order=3)
+        m = sj.local_mobility(planar_loop(ref), np.zeros(5), order=3)
         assert (m.kind, m.first_order_dof, m.dof, len(m.branches)) == ("regular", 2, 2, 1)
         t1 = tangent(lambda t: pose(1.2 + t, 1.9), ref)
         t2 = tangent(lambda t: pose(1.2, 1.9 + t), ref)
@@ -312,7 +310,7 @@ class TestPlanarLoops:
         assert same_line(t_par, [1, -1, 1, -1], 1e-8)
         assert not same_line(t_par, t_anti, 1e-3)
 
-        m = loops.local_mobility(planar_loop(ref), np.zeros(4), order=4)
+        m = sj.local_mobility(planar_loop(ref), np.zeros(4), order=4)
         assert (m.kind, m.first_order_dof, m.dof, len(m.branches)) == ("bifurcation", 2, 1, 2)
         found = [b.ravel() for b in m.branches]
         assert any(same_line(b, t_par, 1e-6) for b in found)
@@ -326,7 +324,7 @@ class TestPlanarLoops:
     def test_order2_forms_match_the_twist_recursion(self, rng):
         ref = np.array([[0.0, 0.0], [1.0, 0.0], [3.0, 0.0], [2.0, 0.0]])
         loop = planar_loop(ref)
-        m = loops.local_mobility(loop, np.zeros(4), order=2)
+        m = sj.local_mobility(loop, np.zeros(4), order=2)
         forms = next(c for c in m.conditions if c.order == 2).forms
         for _ in range(3):
             a = rng.standard_normal(2)
@@ -338,16 +336,16 @@ class TestPlanarLoops:
     def test_flat_triangle_is_shaky(self):
         # sides 1, 1, 2: the triangle inequality is tight, so it is rigid; the middle joint
         # can move normal to the line at first order
-        m = loops.local_mobility(planar_loop([(0, 0), (1, 0), (2, 0)]), np.zeros(3))
+        m = sj.local_mobility(planar_loop([(0, 0), (1, 0), (2, 0)]), np.zeros(3))
         assert (m.kind, m.first_order_dof, m.dof, m.branches) == ("shaky", 1, 0, ())
 
     def test_proper_triangle_is_a_rigid_structure(self):
-        m = loops.local_mobility(planar_loop([(0, 0), (1, 0), (0.3, 0.8)]), np.zeros(3))
+        m = sj.local_mobility(planar_loop([(0, 0), (1, 0), (0.3, 0.8)]), np.zeros(3))
         assert (m.kind, m.first_order_dof, m.dof, m.branches) == ("regular", 0, 0, ())
 
     def test_stretched_pentagon_is_shaky(self):
         # ground 4 = 1 + 1 + 1 + 1: fully stretched, rigid; ker J has dimension 3
-        m = loops.local_mobility(planar_loop([(x, 0) for x in range(5)]), np.zeros(5))
+        m = sj.local_mobility(planar_loop([(x, 0) for x in range(5)]), np.zeros(5))
         assert (m.kind, m.first_order_dof, m.dof) == ("shaky", 3, 0)
 
     def test_folded_five_bar_cone(self):
@@ -356,7 +354,7 @@ class TestPlanarLoops:
         # q_0 + ... + q_i, the ground edge fixed) closure needs sum w_i phi_i = 0 at first
         # order and sum w_i phi_i^2 = 0 at second: diag(w) on w^T phi = 0 modulo rotations
         # has signature (1, 2), an irreducible quadric cone of dimension 2, not branches
-        m = loops.local_mobility(planar_loop([(x, 0) for x in (0, 2, 1, 3, 1.5)]), np.zeros(5))
+        m = sj.local_mobility(planar_loop([(x, 0) for x in (0, 2, 1, 3, 1.5)]), np.zeros(5))
         assert (m.first_order_dof, m.dof, m.kind, m.branches) == (3, 2, "cone", ())
         assert any("curved cone of dimension 2" in note for note in m.notes)
         assert m.rulings.shape[0] == 5 and m.rulings.shape[1] >= 3
@@ -369,7 +367,7 @@ class TestPlanarLoops:
         # a flat 14-gon: ker J of dimension 12, one in-plane form with the signature of the
         # signed edges (6, 6): a cone of dimension 11, found from the eigenvalues at once
         pts = [(x, 0) for x in range(7)] + [(6.5 - x, 0) for x in range(7)]
-        m = loops.local_mobility(planar_loop(pts), np.zeros(14))
+        m = sj.local_mobility(planar_loop(pts), np.zeros(14))
         assert (m.first_order_dof, m.dof, m.kind) == (12, 11, "cone")
 
     def test_large_searches_are_refused(self):
@@ -381,35 +379,35 @@ class TestPlanarLoops:
             [rev(Z if k % 2 == 0 else [0, 1, 0], [0.7 * k, 0, 0]) for k in range(13)]
         )
         with pytest.raises(ValueError, match=r"expected dim ker J <= 8, got 9"):
-            loops.local_mobility(loops.Loop.from_spatial(Y), np.zeros(13))
+            sj.local_mobility(sj.Loop.from_spatial(Y), np.zeros(13))
 
     def test_direct_loop_construction_is_validated(self):
-        good = loops.Loop.from_spatial(np.column_stack([rev(Z, [x, 0, 0]) for x in (0, 1, 2)]))
+        good = sj.Loop.from_spatial(np.column_stack([rev(Z, [x, 0, 0]) for x in (0, 1, 2)]))
         other = sj.Chain.from_spatial(
             np.column_stack([rev(Z, [x, 0, 0]) for x in (0, 1, 3)]), np.eye(4)
         )
         with pytest.raises(ValueError, match="chain: expected the chain of the loop's screws"):
-            loops.Loop(other, good.screws)
+            sj.Loop(other, good.screws)
         with pytest.raises(ValueError, match=r"chain: expected 3 joints \(one per screw\), got 2"):
-            loops.Loop(sj.Chain.from_spatial(good.screws[:, :2], np.eye(4)), good.screws)
+            sj.Loop(sj.Chain.from_spatial(good.screws[:, :2], np.eye(4)), good.screws)
         with pytest.raises(ValueError, match="chain: expected a screwjet Chain"):
-            loops.Loop("chain", good.screws)
+            sj.Loop("chain", good.screws)
         with pytest.raises(ValueError, match="NaN or inf"):
-            loops.Loop(good.chain, np.full((6, 3), np.nan))
-        assert loops.Loop(good.chain, good.screws).n == 3
+            sj.Loop(good.chain, np.full((6, 3), np.nan))
+        assert sj.Loop(good.chain, good.screws).n == 3
 
     def test_overflow_and_memory_limit(self):
         # two prismatic joints along x and one along -x: closed at q = (a, a, 2a) for any a,
         # but the translation 2a overflows for a = 1.5e308 (inf - inf = NaN must fail)
         Y = np.column_stack([[0, 0, 0, 1, 0, 0], [0, 0, 0, 1, 0, 0], [0, 0, 0, -1, 0, 0]])
-        loop = loops.Loop.from_spatial(Y)
+        loop = sj.Loop.from_spatial(Y)
         with pytest.raises(ValueError, match="does not close the loop"):
-            loops.local_mobility(loop, [1.5e308, 1.5e308, 1.7e308])
+            sj.local_mobility(loop, [1.5e308, 1.5e308, 1.7e308])
         old = sj.get_memory_limit()
         try:
             sj.set_memory_limit(64)
             with pytest.raises(ValueError, match="memory limit"):
-                loops.local_mobility(loop, np.zeros(3))
+                sj.local_mobility(loop, np.zeros(3))
         finally:
             sj.set_memory_limit(old)
 
@@ -417,7 +415,7 @@ class TestPlanarLoops:
 def test_quadric_cone_union_of_planes():
     A = np.zeros((1, 3, 3))
     A[0, 0, 1] = A[0, 1, 0] = 0.5  # a1 a2 = 0: the planes a1 = 0 and a2 = 0
-    spaces, cone_dim, _ = loops._quadric_cone(A, 1e-8)
+    spaces, cone_dim, _ = sj._core._quadric_cone(A, 1e-8)
     assert cone_dim == 0
     assert len(spaces) == 2
     expected = [np.eye(3)[:, [1, 2]], np.eye(3)[:, [0, 2]]]
@@ -465,8 +463,8 @@ class TestSpatialLoops:
         Y, F = dh_loop_screws(theta, self.links())
         np.testing.assert_allclose(F, np.eye(4), atol=1e-12)  # the DH chain closes
         # Chebychev-Grubler-Kutzbach: 6 (4 - 1) - 5 * 4 = -2, overconstrained; yet DOF 1
-        loop = loops.Loop.from_spatial(Y, home=F)
-        m = loops.local_mobility(loop, np.zeros(4), order=5)
+        loop = sj.Loop.from_spatial(Y, home=F)
+        m = sj.local_mobility(loop, np.zeros(4), order=5)
         assert (m.kind, m.first_order_dof, m.dof) == ("regular", 1, 1)
         h = 1e-6
         expected = (self.bennett_angles(0.9 + h) - self.bennett_angles(0.9 - h)) / (2 * h)
@@ -478,7 +476,7 @@ class TestSpatialLoops:
 
     def test_generic_spatial_four_bar_is_rigid(self, rng):
         Y = np.column_stack([rev(rng.standard_normal(3), rng.standard_normal(3)) for _ in range(4)])
-        m = loops.local_mobility(loops.Loop.from_spatial(Y), np.zeros(4))
+        m = sj.local_mobility(sj.Loop.from_spatial(Y), np.zeros(4))
         assert (m.kind, m.first_order_dof, m.dof) == ("regular", 0, 0)
 
     def test_spherical_four_bar(self, rng):
@@ -488,7 +486,7 @@ class TestSpatialLoops:
             w.append(rot(axis, angle) @ w[-1])
         W = np.column_stack(w)
         Y = np.column_stack([rev(wi, c) for wi in w])
-        m = loops.local_mobility(loops.Loop.from_spatial(Y), np.zeros(4), order=4)
+        m = sj.local_mobility(sj.Loop.from_spatial(Y), np.zeros(4), order=4)
         assert (m.kind, m.first_order_dof, m.dof) == ("regular", 1, 1)
         # sum q'_i w_i = 0 (angular velocity closes; the linear parts follow since all axes
         # pass through c): the dependency of four vectors in R^3 by Cramer's rule
@@ -500,40 +498,40 @@ class TestSpatialLoops:
             -det(W[:, [0, 1, 2]]),
         ]
         assert same_line(m.branches[0], expected, 1e-10)
-        assert lc.lie_closure(Y).kind == "spherical"
+        assert sj.lie_closure(Y).kind == "spherical"
 
 
 class TestLoopErrors:
     def test_from_spatial(self):
         with pytest.raises(ValueError, match=r"empty set of shape \(6, 0\)"):
-            loops.Loop.from_spatial(np.zeros((6, 0)))
+            sj.Loop.from_spatial(np.zeros((6, 0)))
         with pytest.raises(ValueError, match=r"got \(3, 4\)"):
-            loops.Loop.from_spatial(np.zeros((3, 4)))
+            sj.Loop.from_spatial(np.zeros((3, 4)))
         Y = np.column_stack([rev(Z, [0, 0, 0]), rev(Z, [1, 0, 0])])
         bad = np.eye(4)
         bad[0, 3] = 0.5
         with pytest.raises(ValueError, match="the screws do not close the loop"):
-            loops.Loop.from_spatial(Y, home=bad)
+            sj.Loop.from_spatial(Y, home=bad)
         with pytest.raises(ValueError, match=r"home: expected shape \(4, 4\), got \(3, 3\)"):
-            loops.Loop.from_spatial(Y, home=np.eye(3))
+            sj.Loop.from_spatial(Y, home=np.eye(3))
         Y[0, 0] = np.nan
         with pytest.raises(ValueError, match="contains NaN or inf"):
-            loops.Loop.from_spatial(Y)
+            sj.Loop.from_spatial(Y)
 
     def test_local_mobility(self):
         loop = planar_loop([(0, 0), (1, 0), (3, 0), (2, 0)])
         with pytest.raises(ValueError, match=r"q does not close the loop: expected fk\(q\) = I"):
-            loops.local_mobility(loop, [0.1, 0, 0, 0])
+            sj.local_mobility(loop, [0.1, 0, 0, 0])
         with pytest.raises(ValueError, match=r"q: expected shape \(4,\)"):
-            loops.local_mobility(loop, np.zeros(3))
+            sj.local_mobility(loop, np.zeros(3))
         with pytest.raises(ValueError, match="q: contains NaN or inf"):
-            loops.local_mobility(loop, [np.nan, 0, 0, 0])
+            sj.local_mobility(loop, [np.nan, 0, 0, 0])
         with pytest.raises(ValueError, match=r"order: expected an int in 1..9, got 0"):
-            loops.local_mobility(loop, np.zeros(4), order=0)
+            sj.local_mobility(loop, np.zeros(4), order=0)
         with pytest.raises(ValueError, match="loop: expected a screwjet Loop"):
-            loops.local_mobility(loop.chain, np.zeros(4))
+            sj.local_mobility(loop.chain, np.zeros(4))
         # a closed configuration other than q = 0 is accepted: the parallelogram at 2 pi
-        m = loops.local_mobility(loop, [2 * np.pi, 0, 0, 0], order=2)
+        m = sj.local_mobility(loop, [2 * np.pi, 0, 0, 0], order=2)
         assert m.kind == "bifurcation"
 
 
@@ -580,7 +578,7 @@ def planar_2r():
 class TestSingularityEscape:
     def test_stretched_planar_arm_moves_inward_only(self, rng):
         chain = planar_3r()
-        r = singularity.singularity_escape(chain, np.zeros(3), task="position")
+        r = sj.singularity_escape(chain, np.zeros(3), task="position")
         # every joint velocity moves the tip along y: rank 1, complement span{x, z}
         assert r.rank == 1
         assert r.directions.shape == (3, 2)
@@ -599,11 +597,11 @@ class TestSingularityEscape:
         chain = arm_6r()
         q = np.array([0.2, 0.3, -0.9, 0.4, 0.0, -0.1])
         point = np.array([0.05, -0.02, 0.1])
-        r = singularity.singularity_escape(chain, q, task="position", point=point)
+        r = sj.singularity_escape(chain, q, task="position", point=point)
         assert r.rank == 3
         assert r.directions.shape == (3, 0)
         chain3 = planar_3r()
-        r3 = singularity.singularity_escape(chain3, np.zeros(3), "position", point=[0.5, 0, 0])
+        r3 = sj.singularity_escape(chain3, np.zeros(3), "position", point=[0.5, 0, 0])
         for _ in range(3):
             x = rng.standard_normal(3)
             acc = sj.point_derivatives(
@@ -613,7 +611,7 @@ class TestSingularityEscape:
 
     def test_pose_task_on_the_stretched_arm(self, rng):
         chain = planar_3r()
-        r = singularity.singularity_escape(chain, np.zeros(3))
+        r = sj.singularity_escape(chain, np.zeros(3))
         # planar screws (z, (0, -x_i, 0)): image span{w_z, v_y}, rank 2
         assert r.rank == 2
         assert r.directions.shape == (6, 4)
@@ -635,13 +633,13 @@ class TestSingularityEscape:
             np.testing.assert_allclose(r.directions.T @ V1, r.forms @ x @ x, atol=1e-12)
 
     def test_regular_configuration(self):
-        r = singularity.singularity_escape(arm_6r(), [0.2, 0.3, -0.9, 0.4, 0.7, -0.1])
+        r = sj.singularity_escape(arm_6r(), [0.2, 0.3, -0.9, 0.4, 0.7, -0.1])
         assert (r.rank, r.directions.shape, r.sides) == (6, (6, 0), ())
 
     def test_wrist_singularity(self):
         chain = arm_6r()
         q = np.array([0.2, 0.3, -0.9, 0.4, 0.0, -0.1])
-        r = singularity.singularity_escape(chain, q)
+        r = sj.singularity_escape(chain, q)
         # joints 4 and 6 are the same line at q5 = 0: S_4 = S_6, rank 5, ker J = e4 - e6
         assert r.rank == 5
         assert r.directions.shape == (6, 1)
@@ -658,7 +656,7 @@ class TestSingularityEscape:
         # circle of radius 2 - 1 = 1; no nearby configuration gets inside it
         chain = planar_2r()
         q = np.array([0.0, np.pi])
-        r = singularity.singularity_escape(chain, q, task="position")
+        r = sj.singularity_escape(chain, q, task="position")
         assert r.rank == 1
         assert r.sides == ("one-sided", "undetermined")
         np.testing.assert_allclose(r.directions[:, 0], [1, 0, 0], atol=1e-9)  # outward
@@ -670,7 +668,7 @@ class TestSingularityEscape:
         assert max(radii) > 1.0 + 1e-4  # the outer side is reached
 
     def test_injective_jacobian_leaves_the_complement_unreachable(self):
-        r = singularity.singularity_escape(planar_2r(), [0.3, 0.7])
+        r = sj.singularity_escape(planar_2r(), [0.3, 0.7])
         assert (r.rank, r.kernel.shape) == (2, (2, 0))
         assert r.sides == ("unreachable",) * 4
         assert any("unreachable" in note for note in r.notes)
@@ -684,19 +682,19 @@ class TestSingularityEscape:
             with pytest.raises(ValueError, match="overflowed"):
                 sj.motion_space(chain, q, order=1)
             with pytest.raises(ValueError, match="overflowed"):
-                singularity.singularity_escape(chain, q)
+                sj.singularity_escape(chain, q)
             with pytest.raises(ValueError, match="overflowed"):
-                singularity.singularity_escape(chain, q, task="position")
+                sj.singularity_escape(chain, q, task="position")
         far = [1.7e308, -1.7e308, 1.7e308]
         with pytest.raises(ValueError, match="overflowed"):
-            singularity.singularity_escape(planar_3r(), [0.1, 0.2, 0.3], "position", point=far)
+            sj.singularity_escape(planar_3r(), [0.1, 0.2, 0.3], "position", point=far)
 
     def test_memory_limit_is_honoured(self):
         old = sj.get_memory_limit()
         try:
             sj.set_memory_limit(64)
             with pytest.raises(ValueError, match="memory limit"):
-                singularity.singularity_escape(planar_3r(), np.zeros(3))
+                sj.singularity_escape(planar_3r(), np.zeros(3))
             with pytest.raises(ValueError, match="limit"):
                 sj.motion_space(planar_3r(), np.zeros(3), order=3)
         finally:
@@ -705,12 +703,12 @@ class TestSingularityEscape:
     def test_bad_input(self):
         chain = planar_3r()
         with pytest.raises(ValueError, match=r"task: expected 'pose' or 'position', got 'speed'"):
-            singularity.singularity_escape(chain, np.zeros(3), task="speed")
+            sj.singularity_escape(chain, np.zeros(3), task="speed")
         with pytest.raises(ValueError, match="point: applies to task='position' only"):
-            singularity.singularity_escape(chain, np.zeros(3), point=[0, 0, 0])
+            sj.singularity_escape(chain, np.zeros(3), point=[0, 0, 0])
         with pytest.raises(ValueError, match=r"point: expected shape \(3,\), got \(2,\)"):
-            singularity.singularity_escape(chain, np.zeros(3), "position", point=[0, 0])
+            sj.singularity_escape(chain, np.zeros(3), "position", point=[0, 0])
         with pytest.raises(ValueError, match=r"q: expected shape \(3,\)"):
-            singularity.singularity_escape(chain, np.zeros(2))
+            sj.singularity_escape(chain, np.zeros(2))
         with pytest.raises(ValueError, match="q: contains NaN or inf"):
-            singularity.singularity_escape(chain, [0, np.inf, 0])
+            sj.singularity_escape(chain, [0, np.inf, 0])

@@ -226,7 +226,57 @@ def calls(obj) -> dict[str, object]:
         if isinstance(obj, sj.ScrewDerivatives):
             out |= {"frame": obj.frame, "body": obj.body, "repr": repr(obj)}
         return out
+    if isinstance(obj, sj.Loop):
+        out = {p: getattr(obj, p) for p in MECHANISM_FIELDS[sj.Loop]}
+        out |= {"repr": repr(obj), "mobility": sj.local_mobility(obj, np.zeros(obj.n))}
+        return out
+    if type(obj) in MECHANISM_FIELDS:
+        return {"repr": repr(obj)} | {p: getattr(obj, p) for p in MECHANISM_FIELDS[type(obj)]}
     raise AssertionError(f"no calls for {type(obj).__name__}")
+
+
+#: The fields of the bound mechanism results (those of the dataclasses they replace).
+MECHANISM_FIELDS = {
+    sj.Loop: ("chain", "screws", "n"),
+    sj.LocalMobility: (
+        "first_order_dof",
+        "dof",
+        "kind",
+        "branches",
+        "rulings",
+        "kernel",
+        "cokernel",
+        "conditions",
+        "order",
+        "tol",
+        "notes",
+    ),
+    sj.CompatibilityCondition: ("order", "directions", "residual", "satisfied", "forms"),
+    sj.LieClosure: (
+        "dim",
+        "basis",
+        "kind",
+        "direction",
+        "point",
+        "pitch",
+        "normal",
+        "centre",
+        "rotation_rank",
+        "tol",
+    ),
+    sj.MotionSpace: ("dim", "basis", "order", "tol"),
+    sj.SingularityEscape: (
+        "task",
+        "rank",
+        "directions",
+        "forms",
+        "sides",
+        "kernel",
+        "full_sides",
+        "tol",
+        "notes",
+    ),
+}
 
 
 def assert_same(a, b, what: str = "") -> None:
@@ -339,6 +389,8 @@ def test_spawned_process_computes_the_same_bits():
 
 GARBAGE = [None, True, 2**70, -1, 0.5, "x", (), np.zeros(0), np.full((6, 3), np.nan), [[1]]]
 BOUND = ["Chain", "Inertia", "DynamicModel", "ScrewDerivatives", "FkDerivatives"]
+BOUND += ["Loop", "LocalMobility", "CompatibilityCondition", "LieClosure", "MotionSpace"]
+BOUND += ["SingularityEscape"]
 
 
 def fresh(name):
@@ -404,7 +456,7 @@ def test_failed_setstate_can_be_retried():
     assert_same(spatial_chain(), obj)
 
 
-@pytest.mark.parametrize("name", ["Loop", "LieClosure", "UrdfChain"])
+@pytest.mark.parametrize("name", ["UrdfChain"])
 def test_python_result_bad_state_is_a_value_error(name):
     obj = CATALOGUE[name][0]
     rebuild, (cls, fields) = copyreg.dispatch_table[type(obj)](obj)
@@ -413,10 +465,3 @@ def test_python_result_bad_state_is_a_value_error(name):
             rebuild(cls, bad)
     with pytest.raises(ValueError, match="not a screwjet result class"):
         rebuild(dict, fields)
-
-
-def test_loop_state_is_checked_like_the_constructor():
-    loop = sj.models.four_bar()
-    rebuild, (cls, fields) = copyreg.dispatch_table[sj.Loop](loop)
-    with pytest.raises(ValueError, match=r"NaN|nan|finite"):
-        rebuild(cls, {**fields, "screws": np.full((6, 4), np.nan)})

@@ -54,7 +54,21 @@ struct LieClosureTpl {
   std::optional<S> pitch;                ///< helical; planar (0) and pseudo_planar
   std::optional<Vector3<S>> normal;      ///< planar_translation, planar, pseudo_planar (unit)
   std::optional<Vector3<S>> centre;      ///< spherical
+  S tol = S(0);                          ///< the tolerance of the rank decisions
 };
+
+using LieClosure = LieClosureTpl<double>;
+
+/// The span of the joint screws of a chain and their partial derivatives at q (MATH.md §7.3).
+template <typename S>
+struct MotionSpaceTpl {
+  int dim = 0;
+  Matrix6X<S> basis;  ///< orthonormal (6 x dim), spatial frame
+  int order = 0;      ///< highest derivative order included (0: the joint screws only)
+  S tol = S(0);       ///< the tolerance of the rank decision
+};
+
+using MotionSpace = MotionSpaceTpl<double>;
 
 namespace internal {
 
@@ -147,6 +161,7 @@ LieClosureTpl<S> lieClosure(const Matrix6X<S>& screws, S tol = S(1e-9)) {
   }
   LieClosureTpl<S> out;
   out.dim = int(B.cols());
+  out.tol = tol;
   out.basis = B;
   const int d = out.dim;
   if (d == 0) return out;
@@ -283,6 +298,22 @@ Matrix6X<S> motionSpace(const ChainTpl<S>& chain,
                    "(expected finite values; |q| or the screws are too large)");
   }
   return internal::rangeBasis<S>(all, tol);
+}
+
+/// \brief motionSpace with its parameters: the basis, its dimension, `order` and `tol`.
+/// \throws std::invalid_argument as motionSpace. \note allocates.
+template <typename S, typename Derived>
+MotionSpaceTpl<S> computeMotionSpace(const ChainTpl<S>& chain,
+                                     const Eigen::MatrixBase<Derived>& q,
+                                     int order,
+                                     S tol = S(1e-9),
+                                     std::size_t memory_limit = kDefaultMemoryLimit) {
+  MotionSpaceTpl<S> out;
+  out.basis = motionSpace(chain, q, order, tol, memory_limit);
+  out.dim = int(out.basis.cols());
+  out.order = order;
+  out.tol = tol;
+  return out;
 }
 
 }  // namespace screwjet

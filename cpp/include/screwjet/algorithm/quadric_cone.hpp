@@ -248,3 +248,23 @@ QuadricCone<S> quadricCone(const std::vector<DenseMatrix<S>>& rel, S tol) {
 }
 
 }  // namespace screwjet::internal
+
+namespace screwjet {
+
+/// The common zero set of quadratic forms on R^m: subspaces, and the dimension of a curved cone.
+template <typename S>
+using QuadricConeTpl = internal::QuadricCone<S>;
+
+/// \brief The common zero set of the forms a^T A_l a on R^m as a union of subspaces (the
+/// order-2 step of localMobility, internal::quadricCone).
+/// \param[in] forms  L >= 1 symmetric m x m matrices (relative entries), m >= 1, finite.
+/// \param[in] tol    relative tolerance in (0, 1).
+/// \throws std::invalid_argument for no forms, forms of different or zero size, NaN/inf, or tol
+///         outside (0, 1). \note allocates; polls for cancellation.
+template <typename S>
+QuadricConeTpl<S> computeQuadricCone(
+    const std::vector<Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>>& forms, S tol) {
+  return internal::quadricCone<S>(forms, tol);
+}
+
+}  // namespace screwjet

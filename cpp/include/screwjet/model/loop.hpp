@@ -60,6 +60,31 @@ class LoopTpl {
     return LoopTpl(ChainTpl<Scalar>::fromSpatial(screws, Matrix4<Scalar>::Identity()), screws, size);
   }
 
+  /// \brief A loop from the serial chain through its joints and their screws: the chain must
+  /// be the one fromSpatial(screws) builds (its joint screws and tip pose at q = 0 agree with
+  /// that chain's within 1e-12 * max(1, largest |v_i|)). The chain is kept as given (with its
+  /// own body frames).
+  /// \throws std::invalid_argument for screws fromSpatial rejects, a chain of another number of
+  ///         joints, or one whose screws or home pose at q = 0 differ.
+  static LoopTpl fromChain(const ChainTpl<Scalar>& chain, const Matrix6X<Scalar>& screws) {
+    const LoopTpl built = fromSpatial(screws);  // checks the screws
+    if (chain.dof() != built.dof()) {
+      internal::fail("chain: expected ", built.dof(), " joints (one per screw), got ", chain.dof());
+    }
+    const Scalar tol = Scalar(1e-12) * built.size();
+    const Scalar screw_err =
+        (chain.spatialScrewsAtZero() - built.chain().spatialScrewsAtZero()).cwiseAbs().maxCoeff();
+    const Scalar home_err =
+        (chain.home().homogeneous() - Matrix4<Scalar>::Identity()).cwiseAbs().maxCoeff();
+    if (!(screw_err <= tol) || !(home_err <= tol)) {
+      internal::fail("chain: expected the chain of the loop's screws with home = I (as "
+                     "fromSpatial builds it), got one whose joint screws or home pose at q = 0 "
+                     "differ by up to ",
+                     internal::shortNumber(std::max(screw_err, home_err)));
+    }
+    return LoopTpl(chain, screws, built.size());
+  }
+
   /// Number of joints n.
   int dof() const { return chain_.dof(); }
   /// The serial chain through all joints, from ground back to ground (home = I).
