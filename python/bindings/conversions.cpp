@@ -66,8 +66,8 @@ Matrix6X<double> screwsOrScrew(const py::handle& obj, const char* name) {
   if (a.ndim() == 1 && a.shape(0) == 6) return screwSet(a.reshape({6, 1}), name);
   Matrix6X<double> screws = screwSet(a, name);
   if (screws.cols() == 0) {
-    throw py::value_error(std::string(name) +
-                          ": expected at least one screw, got an empty set of shape (6, 0)");
+    throw py::value_error(std::string(name)
+                          + ": expected at least one screw, got an empty set of shape (6, 0)");
   }
   return screws;
 }

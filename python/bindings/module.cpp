@@ -4,9 +4,9 @@
 #include "lifecycle.hpp"
 
 namespace screwjet::python {
-void exposeLoop(py::module_& m);           // expose_loop.cpp
-void exposeMotionSpaces(py::module_& m);   // expose_motion_spaces.cpp
-void exposeSingularity(py::module_& m);    // expose_singularity.cpp
+void exposeLoop(py::module_& m);          // expose_loop.cpp
+void exposeMotionSpaces(py::module_& m);  // expose_motion_spaces.cpp
+void exposeSingularity(py::module_& m);   // expose_singularity.cpp
 }  // namespace screwjet::python
 
 #define SCREWJET_STRINGIFY(x) #x

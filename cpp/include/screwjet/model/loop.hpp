@@ -77,10 +77,11 @@ class LoopTpl {
     const Scalar home_err =
         (chain.home().homogeneous() - Matrix4<Scalar>::Identity()).cwiseAbs().maxCoeff();
     if (!(screw_err <= tol) || !(home_err <= tol)) {
-      internal::fail("chain: expected the chain of the loop's screws with home = I (as "
-                     "fromSpatial builds it), got one whose joint screws or home pose at q = 0 "
-                     "differ by up to ",
-                     internal::shortNumber(std::max(screw_err, home_err)));
+      internal::fail(
+          "chain: expected the chain of the loop's screws with home = I (as "
+          "fromSpatial builds it), got one whose joint screws or home pose at q = 0 "
+          "differ by up to ",
+          internal::shortNumber(std::max(screw_err, home_err)));
     }
     return LoopTpl(chain, screws, built.size());
   }
