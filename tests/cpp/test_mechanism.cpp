@@ -263,7 +263,7 @@ TEST(ClosureDerivatives, AgreeWithTheNumericalClosureDifferentiatedAlongTheInput
       (-at(3) + 8 * at(2) - 13 * at(1) + 13 * at(-1) - 8 * at(-2) + at(-3)) / (8 * h * h * h);
   Eigen::Matrix<double, 3, 1> inputs(a, b, c);
   const screwjet::RowMatrixX<double> d =
-      screwjet::computeClosureDerivatives(mech, Eigen::VectorXd::Zero(7), {0}, inputs);
+      screwjet::computeClosureDerivatives(mech, Eigen::VectorXd::Zero(7), {0}, inputs).joints;
   ASSERT_EQ(d.rows(), 3);
   EXPECT_MATRIX_NEAR(d.row(0).transpose().eval(), d1, 1e-8);
   EXPECT_MATRIX_NEAR(d.row(1).transpose().eval(), d2, 1e-7);
@@ -380,6 +380,61 @@ TEST(Mechanism, FromTreeClosesTheTreeWithCutJoints) {
   const auto m = screwjet::localMobility(mech, Eigen::VectorXd::Zero(7), 3);
   EXPECT_EQ(m.dof, 1);
   EXPECT_EQ(m.kind, screwjet::MobilityKind::Regular);
+}
+
+TEST(ClosureDerivatives, OutputTwistsAndTheInverseProblemRoundTrip) {
+  // The 3-RRR driven by its base joints: the platform's twist derivatives, then the joints
+  // recovered from them alone, and the platform twist against the derivative of its pose.
+  const Linkage l = threeRRR(false);
+  const screwjet::Mechanism mech(l.joints, l.screws);
+  Eigen::Matrix<double, 3, 3> rates;
+  rates << 0.3, -0.2, 0.5, 0.1, 0.4, -0.3, -0.6, 0.2, 0.1;
+  const auto forward =
+      screwjet::computeClosureDerivatives(mech, Eigen::VectorXd::Zero(9), {0, 3, 6}, rates, 1);
+  const auto back = screwjet::computeClosureDerivativesFromOutput(mech, Eigen::VectorXd::Zero(9), 1,
+                                                                  forward.output_twists);
+  EXPECT_MATRIX_NEAR(back.joints, forward.joints, 1e-10);
+  // The platform pose along the closure path q(t) = q' t + ...: its first-order spatial
+  // twist is (dC/dt) C^-1 at t = 0, from the path product of the test's own exponentials.
+  const auto [path, signs] = mech.pathTo(1);
+  auto pose = [&](double t) {
+    Mat4 C = Mat4::Identity();
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      const int j = path[k];
+      const double qj = forward.joints(0, j) * t + forward.joints(1, j) * t * t / 2;
+      C = C * expRef(signs[k] * l.screws.col(j), qj);
+    }
+    return C;
+  };
+  const double h = 1e-6;
+  const Mat4 dC = (pose(h) - pose(-h)) / (2 * h);
+  EXPECT_MATRIX_NEAR(veeRef(dC).eval(), forward.output_twists.row(0).transpose().eval(), 1e-8);
+}
+
+TEST(ClosureDerivatives, InverseProblemRefusesAnInverseSingularity) {
+  const std::vector<std::pair<int, int>> joints{{0, 1}, {1, 2}, {2, 3}, {3, 0}};
+  Mat6X screws(6, 4);
+  screws << planarRevolute(0, 0), planarRevolute(1, 0), planarRevolute(2.5, 0.4),
+      planarRevolute(2, 1.5);
+  const screwjet::Mechanism mech(joints, screws);
+  // The coupler (body 2) determines a generic four-bar ...
+  Eigen::Matrix<double, 1, 6> twist;
+  const auto f = screwjet::computeClosureDerivatives(mech, Eigen::VectorXd::Zero(4), {0},
+                                                     Eigen::Matrix<double, 1, 1>(1.0), 2);
+  twist = f.output_twists.row(0);
+  const auto b =
+      screwjet::computeClosureDerivativesFromOutput(mech, Eigen::VectorXd::Zero(4), 2, twist);
+  EXPECT_MATRIX_NEAR(b.joints, f.joints, 1e-10);
+  // ... but not with crank and coupler in line, where the rocker (body 3) stands still.
+  screws.col(2) = planarRevolute(2.5, 0);
+  const screwjet::Mechanism singular(joints, screws);
+  try {
+    screwjet::computeClosureDerivativesFromOutput(singular, Eigen::VectorXd::Zero(4), 3,
+                                                  Eigen::Matrix<double, 1, 6>::Zero().eval());
+    ADD_FAILURE() << "an inverse singularity was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("inverse (type I)"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
