@@ -8,9 +8,12 @@
 
 #include "chain_state.hpp"
 #include "conversions.hpp"
+#include "interrupt.hpp"
 #include "lifecycle.hpp"
+#include "mechanism_holder.hpp"
 #include "mechanism_results.hpp"
 #include "screwjet/algorithm/local_mobility.hpp"
+#include "screwjet/algorithm/mechanism_mobility.hpp"
 
 namespace screwjet::python {
 
@@ -23,13 +26,15 @@ struct PyLoop {
 };
 
 constexpr const char* kLocalMobilityDoc =
-    R"doc(Higher-order local mobility of a single closed loop at q (MATH.md §7.2).
+    R"doc(Higher-order local mobility of a closed loop or a mechanism at q (MATH.md §7.2, §9).
 
 Parameters
 ----------
-loop : Loop
+loop : Loop or Mechanism
+    A Mechanism is analysed on the stacked constraints of all its loops (J is 6 L x n).
 q : (n,) array
-    A closed configuration: fk(loop.chain, q) = I within ``closure_tol``.
+    A closed configuration: fk(loop.chain, q) = I within ``closure_tol`` (every loop's for a
+    Mechanism).
 order : int
     Highest order of the loop constraints to check, 1..screwjet.MAX_ORDER + 1 (default 3).
 tol : float
@@ -40,6 +45,10 @@ tol : float
 closure_tol : float
     Rotation entries of fk(q) within closure_tol of I, translation within
     closure_tol * max(1, largest |v_i|).
+locked : sequence of int, optional
+    Joints held still (their columns removed): with a parallel robot's inputs locked, is
+    the platform rigid, shaky or mobile? Every basis of the result keeps n rows (the
+    locked rows are zero).
 
 Returns
 -------
@@ -167,7 +176,7 @@ LocalMobility mobilityFromState(const py::handle& state) {
       r.branches.push_back(stateMatrix(branches[k], name.c_str(), n, -1));
     }
     r.rulings = stateMatrix(t[5], "rulings", n, -1);
-    r.cokernel = stateMatrix(t[7], "cokernel", 6, -1);
+    r.cokernel = stateMatrix(t[7], "cokernel", -1, -1);  // 6 L rows (L loops)
     const py::tuple conditions = stateTuple(t[8], "conditions", -1);
     for (std::size_t k = 0; k < conditions.size(); ++k) {
       const std::string name = "conditions[" + std::to_string(k) + "]";
@@ -417,21 +426,37 @@ notes : tuple of str
 
   m.def(
       "local_mobility",
-      [](const py::object& loop_arg, const py::handle& q_obj, const py::handle& order_arg,
-         const py::handle& tol_arg, const py::handle& closure_tol_arg) {
-        const PyLoop& l =
-            objectArgument<PyLoop>(loop_arg, "loop", "a screwjet Loop (Loop.from_spatial)");
-        const Eigen::VectorXd q = singleConfiguration(q_obj, l.loop.dof());
+      [](const py::object& arg, const py::handle& q_obj, const py::handle& order_arg,
+         const py::handle& tol_arg, const py::handle& closure_tol_arg,
+         const py::handle& locked_obj) {
         const int order = parseOrder(order_arg, 1, kMaxMobilityOrder);
         const double tol = parseTolerance(tol_arg);
         const double closure_tol = parseTolerance(closure_tol_arg, "closure_tol");
-        LocalMobility r;
         const std::size_t limit = memoryLimit();
+        LocalMobility r;
+        if (py::isinstance<PyMechanism>(arg)) {
+          const Mechanism& mech = mechanismArgument(arg, "loop").mechanism;
+          const Eigen::VectorXd q = singleConfiguration(q_obj, mech.dof());
+          const std::vector<bool> locked = jointFlags(locked_obj, mech.dof(), "locked");
+          runInterruptible(
+              [&] { r = localMobility(mech, q, order, tol, closure_tol, locked, limit); });
+          return r;
+        }
+        const PyLoop& l = objectArgument<PyLoop>(
+            arg, "loop", "a screwjet Loop (Loop.from_spatial) or Mechanism");
+        const Eigen::VectorXd q = singleConfiguration(q_obj, l.loop.dof());
+        if (!locked_obj.is_none()) {  // the loop as the mechanism of one loop, joints held
+          const std::vector<bool> locked = jointFlags(locked_obj, l.loop.dof(), "locked");
+          const Mechanism mech = Mechanism::fromLoop(l.loop);
+          runInterruptible(
+              [&] { r = localMobility(mech, q, order, tol, closure_tol, locked, limit); });
+          return r;
+        }
         runInterruptible([&] { r = localMobility(l.loop, q, order, tol, closure_tol, limit); });
         return r;
       },
       py::arg("loop"), py::arg("q"), py::arg("order") = 3, py::arg("tol") = 1e-8,
-      py::arg("closure_tol") = 1e-9, kLocalMobilityDoc);
+      py::arg("closure_tol") = 1e-9, py::arg("locked") = py::none(), kLocalMobilityDoc);
 }
 
 }  // namespace screwjet::python

@@ -17,7 +17,7 @@ namespace {
 // through type_info::operator_new, on memory no constructor has run on; nothing else calls it.
 // A refuser in its place makes that first use raise instead. It only gets the size, so each
 // class has its own refuser, reading that class's message.
-constexpr std::size_t kMaxClasses = 16;
+constexpr std::size_t kMaxClasses = 32;
 
 std::array<std::string, kMaxClasses>& refusalMessages() {
   static std::array<std::string, kMaxClasses> messages;
@@ -50,6 +50,9 @@ std::string howToBuild(const std::string& cls) {
       {"LieClosure", "get one from screwjet.lie_closure(...)"},
       {"MotionSpace", "get one from screwjet.motion_space(...)"},
       {"SingularityEscape", "get one from screwjet.singularity_escape(...)"},
+      {"Mechanism", "construct it with Mechanism(joints, screws, ground, kinds)"},
+      {"ClosureDerivatives", "get one from screwjet.closure_derivatives(...)"},
+      {"MechanismSingularities", "get one from screwjet.classify_singularities(...)"},
   };
   const auto it = how.find(cls);
   return it != how.end() ? it->second : "construct it through its constructor or factory";

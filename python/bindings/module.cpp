@@ -7,6 +7,8 @@ namespace screwjet::python {
 void exposeLoop(py::module_& m);          // expose_loop.cpp
 void exposeMotionSpaces(py::module_& m);  // expose_motion_spaces.cpp
 void exposeSingularity(py::module_& m);   // expose_singularity.cpp
+void exposeMechanism(py::module_& m);     // expose_mechanism.cpp
+void exposeMechanismAnalysis(py::module_& m);  // expose_mechanism_analysis.cpp
 }  // namespace screwjet::python
 
 #define SCREWJET_STRINGIFY(x) #x
@@ -35,5 +37,7 @@ Conventions: screws (w, v), angular first; frames 'spatial' | 'body' | 'hybrid'.
   exposeMotionSpaces(m);
   exposeSingularity(m);
   exposeLoop(m);
+  exposeMechanism(m);
+  exposeMechanismAnalysis(m);
   guardLifecycles(m);  // last: it goes through every class bound above
 }

@@ -21,11 +21,12 @@ Conventions
 
 from __future__ import annotations
 
-from . import _pickling, conventions, models, urdf, urdf_parse, urdf_tree
+from . import _pickling, conventions, mechanism_models, models, urdf, urdf_parse, urdf_tree
 from ._core import (
     CPP_VERSION,
     MAX_ORDER,
     Chain,
+    ClosureDerivatives,
     CompatibilityCondition,
     DynamicModel,
     FkDerivatives,
@@ -34,6 +35,8 @@ from ._core import (
     LieClosure,
     LocalMobility,
     Loop,
+    Mechanism,
+    MechanismSingularities,
     MotionSpace,
     ScrewDerivatives,
     SingularityEscape,
@@ -41,6 +44,8 @@ from ._core import (
     ad_matrix,
     adjoint_matrix,
     body_poses,
+    classify_singularities,
+    closure_derivatives,
     coriolis_matrix,
     derivative_index,
     entry_count,
@@ -82,12 +87,13 @@ from .sweeps import sweep
 from .urdf import UrdfChain, from_urdf, load_urdf, urdf_inertias
 
 # pickle, copy and deepcopy keep the result classes' arrays read-only (see _pickling)
-_pickling.register_dataclasses(urdf, urdf_parse, urdf_tree, models)
+_pickling.register_dataclasses(urdf, urdf_parse, urdf_tree, models, mechanism_models)
 
 __all__ = [
     "CPP_VERSION",
     "MAX_ORDER",
     "Chain",
+    "ClosureDerivatives",
     "CompatibilityCondition",
     "DynamicModel",
     "FkDerivatives",
@@ -96,6 +102,8 @@ __all__ = [
     "LieClosure",
     "LocalMobility",
     "Loop",
+    "Mechanism",
+    "MechanismSingularities",
     "MotionSpace",
     "ScrewDerivatives",
     "SingularityEscape",
@@ -104,6 +112,8 @@ __all__ = [
     "ad_matrix",
     "adjoint_matrix",
     "body_poses",
+    "classify_singularities",
+    "closure_derivatives",
     "conventions",
     "coriolis_matrix",
     "derivative_index",
@@ -132,6 +142,7 @@ __all__ = [
     "local_mobility",
     "mass_matrix",
     "mass_matrix_derivatives",
+    "mechanism_models",
     "models",
     "motion_space",
     "point_derivatives",

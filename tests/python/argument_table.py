@@ -22,6 +22,9 @@ X = np.array([0, 0, 1, 0.5, 0, 0], dtype=float)
 INERTIA = MODEL.inertias[0]
 SCREW_DERIVATIVES = sj.screw_derivatives(CHAIN, Q, 2)
 FK_DERIVATIVES = sj.fk_derivatives(CHAIN, Q, 2)
+WATT = sj.mechanism_models.watt_six_bar()
+MECHANISM = WATT.mechanism
+Q7 = np.zeros(7)
 
 
 def _valid():
@@ -126,7 +129,38 @@ def _valid():
         ),
         "local_mobility": (
             sj.local_mobility,
-            {"loop": LOOP, "q": np.zeros(2), "order": 2, "tol": 1e-8, "closure_tol": 1e-9},
+            {
+                "loop": LOOP,
+                "q": np.zeros(2),
+                "order": 2,
+                "tol": 1e-8,
+                "closure_tol": 1e-9,
+                "locked": [0],
+            },
+        ),
+        "closure_derivatives": (
+            sj.closure_derivatives,
+            {
+                "mechanism": MECHANISM,
+                "q": Q7,
+                "inputs": [1],
+                "input_derivatives": [[1.0], [0.5]],
+                "body": 5,
+                "tol": 1e-8,
+                "closure_tol": 1e-9,
+            },
+        ),
+        "classify_singularities": (
+            sj.classify_singularities,
+            {
+                "mechanism": MECHANISM,
+                "q": Q7,
+                "inputs": [1],
+                "body": 5,
+                "order": 2,
+                "tol": 1e-8,
+                "closure_tol": 1e-9,
+            },
         ),
         "Loop.from_spatial": (sj.Loop.from_spatial, {"screws": SCREWS, "home": POSE, "tol": 1e-9}),
         "set_memory_limit": (sj.set_memory_limit, {"bytes": sj.get_memory_limit()}),
@@ -176,6 +210,22 @@ def _valid_members():
             {"chain": CHAIN, "inertias": MODEL.inertias, "gravity": [0.0, 0.0, -9.81]},
         ),
         "Loop": (sj.Loop, {"chain": LOOP.chain, "screws": SCREWS}),
+        "Mechanism": (
+            sj.Mechanism,
+            {
+                "joints": MECHANISM.joints,
+                "screws": MECHANISM.screws,
+                "ground": 0,
+                "kinds": ["revolute"] * 7,
+            },
+        ),
+        "Mechanism.close": (
+            MECHANISM.close,
+            {"q_guess": Q7, "fixed": [1], "tol": 1e-12, "max_iterations": 50},
+        ),
+        "Mechanism.closure_residual": (MECHANISM.closure_residual, {"q": Q7}),
+        "Mechanism.constraint_jacobian": (MECHANISM.constraint_jacobian, {"q": Q7}),
+        "Mechanism.path_to": (MECHANISM.path_to, {"body": 5}),
         "ScrewDerivatives.dense": (SCREW_DERIVATIVES.dense, {"max_bytes": 1e6}),
         "FkDerivatives.dense": (FK_DERIVATIVES.dense, {"max_bytes": 1e6}),
     }

@@ -425,7 +425,14 @@ def test_extreme_inputs_are_finite_or_a_named_overflow(name, scale):
             text = str(err)
             if "overflow" in text or "inf/NaN" in text:
                 raise ValueError(f"overflows float64: {text}") from err
-            if name in ("motion_space", "singularity_escape", "local_mobility", "fk_taylor"):
+            if name in (
+                "motion_space",
+                "singularity_escape",
+                "local_mobility",
+                "fk_taylor",
+                "closure_derivatives",
+                "classify_singularities",
+            ):
                 return None  # a named refusal of the scale itself (a loop no longer closes...)
             raise
 

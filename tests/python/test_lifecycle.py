@@ -43,6 +43,7 @@ def bare(name):
 def test_every_bound_class_is_covered():
     assert BOUND == [
         "Chain",
+        "ClosureDerivatives",
         "CompatibilityCondition",
         "DynamicModel",
         "FkDerivatives",
@@ -50,6 +51,8 @@ def test_every_bound_class_is_covered():
         "LieClosure",
         "LocalMobility",
         "Loop",
+        "Mechanism",
+        "MechanismSingularities",
         "MotionSpace",
         "ScrewDerivatives",
         "SingularityEscape",
@@ -70,10 +73,19 @@ def members(cls):
     return out
 
 
+#: Arguments of the members that need some (the guard fires once the call dispatches).
+MEMBER_ARGUMENTS = {
+    "close": (np.zeros(7),),
+    "closure_residual": (np.zeros(7),),
+    "constraint_jacobian": (np.zeros(7),),
+    "path_to": (1,),
+}
+
+
 def use(obj, member):
     value = getattr(obj, member)
     if callable(value):
-        value()
+        value(*MEMBER_ARGUMENTS.get(member, ()))
 
 
 @pytest.mark.parametrize("name", BOUND)
@@ -152,8 +164,12 @@ def test_python_subclass_with_base_init_works():
         (inertia, (2.0, [0, 0, 0], np.eye(3))),
         (model, (chain(), [inertia()] * 3)),
         (sj.models.four_bar, (sj.models.bennett().chain, sj.models.bennett().screws)),
+        (
+            lambda: sj.mechanism_models.watt_six_bar().mechanism,
+            ([(0, 1), (1, 0)], np.tile([[0.0], [0], [1], [0], [0], [0]], 2)),
+        ),
     ],
-    ids=["Inertia", "DynamicModel", "Loop"],
+    ids=["Inertia", "DynamicModel", "Loop", "Mechanism"],
 )
 def test_init_twice_is_refused(obj, args):
     o = obj()
@@ -180,6 +196,13 @@ def test_setstate_twice_is_refused(name):
         "LieClosure": lambda: sj.lie_closure(Y),
         "MotionSpace": lambda: sj.motion_space(chain(), Q, 2),
         "SingularityEscape": lambda: sj.singularity_escape(chain(), Q),
+        "Mechanism": lambda: sj.mechanism_models.watt_six_bar().mechanism,
+        "ClosureDerivatives": lambda: sj.closure_derivatives(
+            sj.mechanism_models.watt_six_bar().mechanism, np.zeros(7), [1], [[1.0]]
+        ),
+        "MechanismSingularities": lambda: sj.classify_singularities(
+            sj.mechanism_models.watt_six_bar().mechanism, np.zeros(7), [1], 5
+        ),
     }[name]
     o = make()
     other = bare(name)

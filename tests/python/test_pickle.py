@@ -81,6 +81,8 @@ def catalogue() -> dict[str, list]:
     c = spatial_chain()
     loop = sj.models.four_bar()
     mobility = sj.local_mobility(sj.models.bennett(), np.zeros(4))
+    stephenson = sj.mechanism_models.stephenson_six_bar()
+    rrr = sj.mechanism_models.planar_3rrr()
     return {
         "Chain": chains,
         "Inertia": [sj.Inertia(2.5, [0.0, -0.0, 0.1], np.diag([0.1, 0.2, 0.25]))],
@@ -103,6 +105,15 @@ def catalogue() -> dict[str, list]:
         "SingularityEscape": [
             sj.singularity_escape(sj.models.ur5(), np.zeros(6)),
             sj.singularity_escape(c, np.zeros(3), task="position"),
+        ],
+        "Mechanism": [stephenson.mechanism, rrr.mechanism],
+        "MechanismModel": [stephenson, rrr],
+        "ClosureDerivatives": [
+            sj.closure_derivatives(rrr.mechanism, rrr.q, rrr.inputs, np.ones((2, 3)), body=1),
+            sj.closure_derivatives(stephenson.mechanism, stephenson.q, [0], [[0.5]]),
+        ],
+        "MechanismSingularities": [
+            sj.classify_singularities(rrr.mechanism, rrr.q, rrr.inputs, rrr.output)
         ],
         "UrdfChain": [sj.load_urdf(URDF, "base", "tool")],
         "UrdfModel": [sj.urdf.parse_urdf(URDF)],
@@ -231,6 +242,16 @@ def calls(obj) -> dict[str, object]:
         out = {p: getattr(obj, p) for p in MECHANISM_FIELDS[sj.Loop]}
         out |= {"repr": repr(obj), "mobility": sj.local_mobility(obj, np.zeros(obj.n))}
         return out
+    if isinstance(obj, sj.Mechanism):
+        out = {p: getattr(obj, p) for p in MECHANISM_FIELDS[sj.Mechanism]}
+        q = np.zeros(obj.dof)
+        out |= {"repr": repr(obj), "J": obj.constraint_jacobian(q), "r": obj.closure_residual(q)}
+        out["mobility"] = calls(sj.local_mobility(obj, q))
+        return out
+    if isinstance(obj, sj.MechanismSingularities):
+        out = {p: getattr(obj, p) for p in MECHANISM_FIELDS[sj.MechanismSingularities]}
+        out |= {"repr": repr(obj), "mobility": calls(obj.mobility)}
+        return out | {"locked_mobility": calls(obj.locked_mobility)}
     if type(obj) in MECHANISM_FIELDS:
         return {"repr": repr(obj)} | {p: getattr(obj, p) for p in MECHANISM_FIELDS[type(obj)]}
     raise AssertionError(f"no calls for {type(obj).__name__}")
@@ -266,6 +287,17 @@ MECHANISM_FIELDS = {
         "tol",
     ),
     sj.MotionSpace: ("dim", "basis", "order", "tol"),
+    sj.Mechanism: ("dof", "bodies", "ground", "joints", "screws", "loops", "tree_joints"),
+    sj.ClosureDerivatives: ("joints", "body_twists"),
+    sj.MechanismSingularities: (
+        "rank",
+        "passive_rank",
+        "passive_count",
+        "configuration_space",
+        "forward",
+        "inverse",
+        "findings",
+    ),
     sj.SingularityEscape: (
         "task",
         "rank",
@@ -391,7 +423,7 @@ def test_spawned_process_computes_the_same_bits():
 GARBAGE = [None, True, 2**70, -1, 0.5, "x", (), np.zeros(0), np.full((6, 3), np.nan), [[1]]]
 BOUND = ["Chain", "Inertia", "DynamicModel", "ScrewDerivatives", "FkDerivatives"]
 BOUND += ["Loop", "LocalMobility", "CompatibilityCondition", "LieClosure", "MotionSpace"]
-BOUND += ["SingularityEscape"]
+BOUND += ["SingularityEscape", "Mechanism", "ClosureDerivatives", "MechanismSingularities"]
 
 
 def fresh(name):

@@ -75,7 +75,7 @@ struct ClosureSystem {
                                     TimeDataTpl<S>& time,
                                     const Vec& q0,
                                     const std::vector<int>& joints,
-                                    const RowMatrixX<S>& derivs,
+                                    const DenseMatrix<S>& derivs,
                                     Eigen::Index m,
                                     bool include_last,
                                     RowMatrixX<S>& qs) {
@@ -92,7 +92,7 @@ struct ClosureSystem {
 
   // -F_m of every loop, stacked (6 L), from out's rows 0..m-2.
   Vec minusF(const MechanismTpl<S>& mech,
-             const RowMatrixX<S>& out,
+             const DenseMatrix<S>& out,
              Eigen::Index m,
              RowMatrixX<S>& qs) {
     Vec rhs(J.rows());
@@ -106,8 +106,8 @@ struct ClosureSystem {
   }
 
   // The output's twist derivatives V, V', ..., V^(K-1) (K x 6) from all joints' derivatives.
-  RowMatrixX<S> outputTwists(const RowMatrixX<S>& out, RowMatrixX<S>& qs) {
-    RowMatrixX<S> twists = RowMatrixX<S>::Zero(out.rows(), 6);
+  DenseMatrix<S> outputTwists(const DenseMatrix<S>& out, RowMatrixX<S>& qs) {
+    DenseMatrix<S> twists = DenseMatrix<S>::Zero(out.rows(), 6);
     if (!path_chain) return twists;
     for (Eigen::Index m = 1; m <= out.rows(); ++m) {
       twists.row(m - 1) =
@@ -144,10 +144,10 @@ void checkDerivativeRows(const Eigen::MatrixBase<Derived>& d,
 /// What the closure derivatives found: every joint's derivatives and the output's twists.
 template <typename S>
 struct ClosureDerivativesTpl {
-  RowMatrixX<S> joints;  ///< K x n: row m - 1 is q^(m) of every joint
+  internal::DenseMatrix<S> joints;  ///< K x n: row m - 1 is q^(m) of every joint
   /// K x 6: row m - 1 is d^(m-1) V / dt^(m-1), the output body's spatial twist (w, v) and
   /// its time derivatives (twist, acceleration, jerk, ...); zero without an output body.
-  RowMatrixX<S> output_twists;
+  internal::DenseMatrix<S> output_twists;
 };
 
 using ClosureDerivatives = ClosureDerivativesTpl<double>;
@@ -203,7 +203,7 @@ ClosureDerivativesTpl<S> computeClosureDerivatives(const MechanismTpl<S>& mech,
   }
   const internal::DenseMatrix<S> JP_pinv = internal::pseudoInverse<S>(JP, tol);
   ClosureDerivativesTpl<S> out;
-  out.joints = RowMatrixX<S>::Zero(K, n);
+  out.joints = internal::DenseMatrix<S>::Zero(K, n);
   RowMatrixX<S> qs;
   for (Eigen::Index m = 1; m <= K; ++m) {
     Vec rhs = sys.minusF(mech, out.joints, m, qs);
@@ -265,7 +265,7 @@ ClosureDerivativesTpl<S> computeClosureDerivativesFromOutput(
   }
   const internal::DenseMatrix<S> A_pinv = internal::pseudoInverse<S>(A, tol);
   ClosureDerivativesTpl<S> out;
-  out.joints = RowMatrixX<S>::Zero(K, n);
+  out.joints = internal::DenseMatrix<S>::Zero(K, n);
   RowMatrixX<S> qs;
   for (Eigen::Index m = 1; m <= K; ++m) {
     Vec rhs(rows);

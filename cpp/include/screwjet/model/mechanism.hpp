@@ -127,6 +127,16 @@ class MechanismTpl {
     return MechanismTpl(joints, screws, 0, kinds);
   }
 
+  /// \brief The single loop as a mechanism: joint k joins body k to body k + 1, the last
+  /// joint body n - 1 to the ground 0 (the loop's own numbering of joints is kept).
+  static MechanismTpl fromLoop(const LoopTpl<Scalar>& loop) {
+    const int n = loop.dof();
+    if (n < 2) internal::fail("loop: a loop of ", n, " joint has no second body to hold still");
+    std::vector<std::pair<int, int>> joints;
+    for (int k = 0; k < n; ++k) joints.emplace_back(k, (k + 1) % n);
+    return MechanismTpl(joints, loop.screws());
+  }
+
   /// Number of joints n (the length of q).
   int dof() const { return int(joints_.size()); }
   /// Number of bodies N, the ground included.
