@@ -34,7 +34,7 @@ TEST(Dispatch, WithOrderPassesTheOrderAsACompileTimeConstant) {
 
 TEST(Dispatch, WithOrderRejectsOrdersOutOfRange) {
   auto f = [](auto c) { return int(decltype(c)::value); };
-  EXPECT_INVALID_ARGUMENT(si::withOrder(0, f), "order must be an integer in 1..");
+  EXPECT_INVALID_ARGUMENT(si::withOrder(0, f), "order: expected an int in 1..");
   EXPECT_INVALID_ARGUMENT(si::withOrder(-3, f), "got -3");
   EXPECT_INVALID_ARGUMENT(si::withOrder(kMaxOrder + 1, f), "SCREWJET_MAX_ORDER");
 }
@@ -83,10 +83,12 @@ TEST(Dispatch, OrderErrors) {
   const Chain chain = makeChain(randomChainSpec(3, 3));
   const Eigen::VectorXd q = randomConfiguration(3, 4);
   Data data(chain, 2);
-  EXPECT_INVALID_ARGUMENT(screwjet::computeScrewDerivatives(chain, data, q, 0), "order must be");
-  EXPECT_INVALID_ARGUMENT(screwjet::computeScrewDerivatives(chain, data, q, -1), "order must be");
+  EXPECT_INVALID_ARGUMENT(screwjet::computeScrewDerivatives(chain, data, q, 0),
+                          "order: expected an int in");
+  EXPECT_INVALID_ARGUMENT(screwjet::computeScrewDerivatives(chain, data, q, -1),
+                          "order: expected an int in");
   EXPECT_INVALID_ARGUMENT(screwjet::computeScrewDerivatives(chain, data, q, kMaxOrder + 1),
-                          "order must be");
+                          "order: expected an int in");
   EXPECT_INVALID_ARGUMENT(screwjet::computeScrewDerivatives(chain, data, q, 3),
                           "order 3 exceeds the max_order 2 this Data was built for");
   EXPECT_INVALID_ARGUMENT(screwjet::computeScrewDerivatives<3>(chain, data, q),
@@ -97,15 +99,18 @@ TEST(Dispatch, OrderErrors) {
   EXPECT_NO_THROW(screwjet::computeJointScrews(chain, zero, q));
   EXPECT_NO_THROW(screwjet::computeScrewDerivatives(chain, data, q, 2));
 
-  EXPECT_INVALID_ARGUMENT(Data(chain, -1), "order must be an integer");
-  EXPECT_INVALID_ARGUMENT(Data(chain, kMaxOrder + 1), "order must be an integer");
+  EXPECT_INVALID_ARGUMENT(Data(chain, -1), "order: expected an int in 0..");
+  EXPECT_INVALID_ARGUMENT(Data(chain, kMaxOrder + 1), "order: expected an int in 0..");
   EXPECT_NO_THROW(Data(chain, kMaxOrder));
 
-  EXPECT_INVALID_ARGUMENT(screwjet::screwDerivatives(chain, q, 0), "order must be");
-  EXPECT_INVALID_ARGUMENT(screwjet::screwDerivatives(chain, q, kMaxOrder + 1), "order must be");
+  EXPECT_INVALID_ARGUMENT(screwjet::screwDerivatives(chain, q, 0), "order: expected an int in");
+  EXPECT_INVALID_ARGUMENT(screwjet::screwDerivatives(chain, q, kMaxOrder + 1),
+                          "order: expected an int in");
 
-  EXPECT_INVALID_ARGUMENT(screwjet::denseScrewDerivative(data, 0), "order must be in 1..2");
-  EXPECT_INVALID_ARGUMENT(screwjet::denseScrewDerivative(data, 3), "order must be in 1..2");
+  EXPECT_INVALID_ARGUMENT(screwjet::denseScrewDerivative(data, 0),
+                          "order: expected an int in 1..2, got");
+  EXPECT_INVALID_ARGUMENT(screwjet::denseScrewDerivative(data, 3),
+                          "order: expected an int in 1..2, got");
 
   // The size and values of q are checked before the order work.
   EXPECT_INVALID_ARGUMENT(

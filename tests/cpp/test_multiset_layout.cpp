@@ -195,9 +195,10 @@ TEST(Multiset, DerivativeIndexIsCanonical) {
       }
     }
   }
-  EXPECT_INVALID_ARGUMENT(screwjet::derivativeIndex(Frame::Spatial, 3, 0), "order must be in 1..");
+  EXPECT_INVALID_ARGUMENT(screwjet::derivativeIndex(Frame::Spatial, 3, 0),
+                          "order: expected an int in 1..");
   EXPECT_INVALID_ARGUMENT(screwjet::derivativeIndex(Frame::Spatial, 3, screwjet::kMaxOrder + 1),
-                          "order must be in 1..");
+                          "order: expected an int in 1..");
 }
 
 TEST(Multiset, ForEachEntryMatchesDerivativeIndex) {

@@ -17,6 +17,7 @@
 #include "screwjet/core/joint.hpp"
 #include "screwjet/core/multiset.hpp"
 #include "screwjet/core/dispatch.hpp"
+#include "screwjet/core/order.hpp"
 #include "screwjet/model/chain.hpp"
 #include "screwjet/model/data.hpp"
 #include "screwjet/model/fk_data.hpp"

@@ -78,9 +78,7 @@ VectorX<S> forwardDynamics(const DynamicModelTpl<S>& model, const Eigen::MatrixB
 template <typename S, typename D1>
 Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> massMatrixDerivatives(
     const DynamicModelTpl<S>& model, const Eigen::MatrixBase<D1>& q, int order) {
-  if (order < 1 || order > kMaxOrder) {
-    internal::fail("order must be an integer in 1..", kMaxOrder, "; got ", order);
-  }
+  checkOrder(order);
   DynamicsDataTpl<S> d(model.chain(), 0, order);
   computeMassMatrixDerivatives(model, d, q, order);
   return d.mass_derivatives[std::size_t(order)];

@@ -35,12 +35,8 @@ void computeInverseDynamicsDerivatives(const DynamicModelTpl<S>& model,
                                        const Eigen::MatrixBase<D1>& q,
                                        const Eigen::MatrixBase<D2>& qd,
                                        const Eigen::MatrixBase<D3>& qdd) {
-  internal::checkDynamicsData(model, d);
+  internal::prepareDynamics(model, d, q, internal::named(qd, "qd"), internal::named(qdd, "qdd"));
   const int n = model.dof();
-  internal::checkJointVector<S>(n, q, "q");
-  internal::checkJointVector<S>(n, qd, "qd");
-  internal::checkJointVector<S>(n, qdd, "qdd");
-  internal::posesAndInertias<S>(model, d, q);
   internal::newtonEulerKernel<S>(model, d, qd, qdd, true, true);
   internal::torquesFromWrenches(n, d, d.tau);
   const Matrix6X<S>& Sx = d.time.kinematics.spatial_screws;
@@ -88,9 +84,8 @@ void computeMassMatrixDerivatives(const DynamicModelTpl<S>& model,
                                   const Eigen::MatrixBase<D1>& q) {
   static_assert(Order >= 1 && Order <= kMaxOrder, "Order outside 1..SCREWJET_MAX_ORDER");
   constexpr int v = Order;
-  internal::checkDynamicsData(model, d);
+  internal::checkDynamicsArguments(model, d, q);
   const int n = model.dof();
-  internal::checkJointVector<S>(n, q, "q");
   if (v > d.derivative_order) {
     internal::fail("order ", v, " exceeds the derivative order ", d.derivative_order,
                    " this DynamicsData was built for");

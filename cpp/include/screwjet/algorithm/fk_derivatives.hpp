@@ -86,9 +86,7 @@ void fkTaylorTerms(const ChainTpl<S>& chain,
   internal::checkData(chain, data);
   internal::checkConfiguration(chain, q);
   internal::checkConfiguration(chain, dq, "dq");
-  if (order < 0 || order > kMaxOrder) {
-    internal::fail("order must be an integer in 0..", kMaxOrder, "; got ", order);
-  }
+  checkOrder(order, 0);
   internal::jointScrewsKernel<S>(chain, data, q);
   const std::size_t k = std::size_t(order);
   terms.resize(k + 1);
@@ -123,9 +121,7 @@ void screwTaylor(const ChainTpl<S>& chain,
                  int order,
                  Matrix6X<S>& out) {
   internal::checkConfiguration(chain, dq, "dq");
-  if (order < 0 || order > data.max_order) {
-    internal::fail("order must be an integer in 0..", data.max_order, " for this Data; got ", order);
-  }
+  checkOrder(order, 0, data.max_order);  // the orders this Data holds
   if (order == 0) {
     computeJointScrews(chain, data, q);
   } else {

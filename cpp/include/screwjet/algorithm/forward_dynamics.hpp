@@ -21,12 +21,8 @@ void computeForwardDynamics(const DynamicModelTpl<S>& model,
                             const Eigen::MatrixBase<D1>& q,
                             const Eigen::MatrixBase<D2>& qd,
                             const Eigen::MatrixBase<D3>& tau) {
-  internal::checkDynamicsData(model, d);
+  internal::prepareDynamics(model, d, q, internal::named(qd, "qd"), internal::named(tau, "tau"));
   const int n = model.dof();
-  internal::checkJointVector<S>(n, q, "q");
-  internal::checkJointVector<S>(n, qd, "qd");
-  internal::checkJointVector<S>(n, tau, "tau");
-  internal::posesAndInertias<S>(model, d, q);
   internal::newtonEulerKernel<S>(model, d, qd, d.zeros, true, false);
   internal::torquesFromWrenches(n, d, d.bias);
   internal::massFromComposite(n, d);

@@ -2,6 +2,9 @@
 // Forward kinematics and the instantaneous joint screws in the three frames (MATH.md §2-3).
 #pragma once
 
+#include <cmath>
+#include <optional>
+
 #include "screwjet/core/se3.hpp"
 #include "screwjet/model/chain.hpp"
 #include "screwjet/model/data.hpp"
@@ -107,6 +110,19 @@ void forwardKinematics(const ChainTpl<S>& chain,
   internal::forwardKinematicsKernel<S>(chain, data, q);
 }
 
+/// \brief Fills data.target (the pose of the target: the tip, or body data.body),
+/// data.joint_poses and data.spatial_screws: the part of forwardKinematics a tip pose needs
+/// (no body poses). \throws std::invalid_argument if q has the wrong size or is not finite.
+/// \note no heap allocation.
+template <typename S, typename Derived>
+void computeTargetPose(const ChainTpl<S>& chain,
+                       DataTpl<S>& data,
+                       const Eigen::MatrixBase<Derived>& q) {
+  internal::checkData(chain, data);
+  internal::checkConfiguration(chain, q);
+  internal::jointPosesKernel<S>(chain, data, q);
+}
+
 /// \brief Fills data.spatial_screws with S_i(q) = Ad(C_i) X_i, data.target, data.joint_poses,
 /// and data.screws with the joint
 /// screws in data.frame: spatial S_i, body J_i = Ad(F^-1) S_i, or hybrid
@@ -120,6 +136,17 @@ void computeJointScrews(const ChainTpl<S>& chain,
   internal::checkData(chain, data);
   internal::checkConfiguration(chain, q);
   internal::jointScrewsKernel<S>(chain, data, q);
+}
+
+/// \brief exp(hat(X) t) of a joint screw X: unit w (revolute, helical; Rodrigues) or w = 0
+/// and unit v (prismatic: the translation v t), checked and normalised as a chain's screws
+/// are (within the default Tolerances). \throws std::invalid_argument for a screw that is no
+/// joint's (zero, or an axis of the wrong length) or a non-finite t.
+template <typename S>
+SE3Tpl<S> expJointScrew(const Vector6<S>& X, S t) {
+  if (!std::isfinite(t)) internal::fail("t: expected a finite real number, got ", t);
+  const auto v = internal::validateScrew<S>(X, 0, std::nullopt, Tolerances<S>{});
+  return expScrew(v.screw, t, v.type == JointType::Prismatic);
 }
 
 /// \brief Tip pose f(q) (4 x 4). \note allocates a temporary Data.

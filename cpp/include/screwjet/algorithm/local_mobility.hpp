@@ -445,9 +445,7 @@ LocalMobilityTpl<S> localMobility(const LoopTpl<S>& loop,
                                   std::size_t memory_limit = kDefaultMemoryLimit) {
   const ChainTpl<S>& chain = loop.chain();
   internal::checkConfiguration(chain, q_in);
-  if (order < 1 || order > kMaxMobilityOrder) {
-    internal::fail("order: expected an int in 1..", kMaxMobilityOrder, ", got ", order);
-  }
+  checkOrder(order, 1, kMaxMobilityOrder);
   internal::checkTolerance(tol);
   internal::checkTolerance(closure_tol, "closure_tol");
   const Eigen::Matrix<S, Eigen::Dynamic, 1> q = q_in;

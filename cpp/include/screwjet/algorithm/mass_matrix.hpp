@@ -26,10 +26,8 @@ template <typename S, typename D1>
 void computeMassMatrix(const DynamicModelTpl<S>& model,
                        DynamicsDataTpl<S>& d,
                        const Eigen::MatrixBase<D1>& q) {
-  internal::checkDynamicsData(model, d);
+  internal::prepareDynamics(model, d, q);
   const int n = model.dof();
-  internal::checkJointVector<S>(n, q, "q");
-  internal::posesAndInertias<S>(model, d, q);
   internal::compositeInertias(n, d);
   internal::massFromComposite(n, d);
 }
@@ -47,11 +45,8 @@ void computeCoriolisMatrix(const DynamicModelTpl<S>& model,
                            const Eigen::MatrixBase<D1>& q,
                            const Eigen::MatrixBase<D2>& qd,
                            CoriolisForm form = CoriolisForm::Lie) {
-  internal::checkDynamicsData(model, d);
+  internal::prepareDynamics(model, d, q, internal::named(qd, "qd"));
   const int n = model.dof();
-  internal::checkJointVector<S>(n, q, "q");
-  internal::checkJointVector<S>(n, qd, "qd");
-  internal::posesAndInertias<S>(model, d, q);
   internal::newtonEulerKernel<S>(model, d, qd, d.zeros, false, true);
   const Matrix6X<S>& Sx = d.time.kinematics.spatial_screws;
   const bool chr = form == CoriolisForm::Christoffel;

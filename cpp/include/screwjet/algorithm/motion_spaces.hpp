@@ -261,7 +261,7 @@ Matrix6X<S> motionSpace(const ChainTpl<S>& chain,
                         int order,
                         S tol = S(1e-9),
                         std::size_t memory_limit = kDefaultMemoryLimit) {
-  if (order < 0 || order > kMaxOrder) internal::fail("order: expected an int in 0..", kMaxOrder, ", got ", order);
+  checkOrder(order, 0);
   internal::checkTolerance(tol);
   DataTpl<S> data(chain, order, Frame::Spatial, -1, memory_limit);
   if (order == 0) {

@@ -53,6 +53,40 @@ void posesAndInertias(const DynamicModelTpl<S>& model,
   }
 }
 
+/// A joint-vector argument with its name, for the checks of prepareDynamics.
+template <typename Derived>
+struct NamedJointVector {
+  const Eigen::MatrixBase<Derived>& x;
+  const char* name;
+};
+template <typename Derived>
+NamedJointVector<Derived> named(const Eigen::MatrixBase<Derived>& x, const char* name) {
+  return {x, name};
+}
+
+// The checks every motion-equation function starts with: d was built for this model, q and
+// each further joint vector has n finite entries.
+template <typename S, typename Dq, typename... Others>
+void checkDynamicsArguments(const DynamicModelTpl<S>& model,
+                            const DynamicsDataTpl<S>& d,
+                            const Eigen::MatrixBase<Dq>& q,
+                            const NamedJointVector<Others>&... others) {
+  checkDynamicsData(model, d);
+  checkJointVector<S>(model.dof(), q, "q");
+  (checkJointVector<S>(model.dof(), others.x, others.name), ...);
+}
+
+// The prologue of the functions evaluated at q: the checks, then the poses, spatial screws and
+// spatial inertias at q.
+template <typename S, typename Dq, typename... Others>
+void prepareDynamics(const DynamicModelTpl<S>& model,
+                     DynamicsDataTpl<S>& d,
+                     const Eigen::MatrixBase<Dq>& q,
+                     const NamedJointVector<Others>&... others) {
+  checkDynamicsArguments(model, d, q, others...);
+  posesAndInertias<S>(model, d, q);
+}
+
 // The forward pass of the Newton-Euler recursion (see the file comment) at the poses of
 // posesAndInertias, and the backward sums Fc, Hc, Ic (and Bc when `gyroscopic`).
 template <typename S>
@@ -141,12 +175,8 @@ void computeInverseDynamics(const DynamicModelTpl<S>& model,
                             const Eigen::MatrixBase<D1>& q,
                             const Eigen::MatrixBase<D2>& qd,
                             const Eigen::MatrixBase<D3>& qdd) {
-  internal::checkDynamicsData(model, d);
+  internal::prepareDynamics(model, d, q, internal::named(qd, "qd"), internal::named(qdd, "qdd"));
   const int n = model.dof();
-  internal::checkJointVector<S>(n, q, "q");
-  internal::checkJointVector<S>(n, qd, "qd");
-  internal::checkJointVector<S>(n, qdd, "qdd");
-  internal::posesAndInertias<S>(model, d, q);
   internal::newtonEulerKernel<S>(model, d, qd, qdd, true, false);
   internal::torquesFromWrenches(n, d, d.tau);
 }
@@ -157,10 +187,8 @@ template <typename S, typename D1>
 void computeGravityTorques(const DynamicModelTpl<S>& model,
                            DynamicsDataTpl<S>& d,
                            const Eigen::MatrixBase<D1>& q) {
-  internal::checkDynamicsData(model, d);
+  internal::prepareDynamics(model, d, q);
   const int n = model.dof();
-  internal::checkJointVector<S>(n, q, "q");
-  internal::posesAndInertias<S>(model, d, q);
   internal::newtonEulerKernel<S>(model, d, d.zeros, d.zeros, true, false);
   internal::torquesFromWrenches(n, d, d.gravity_torques);
 }

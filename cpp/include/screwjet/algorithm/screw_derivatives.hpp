@@ -321,7 +321,7 @@ using DerivativeIndex = Eigen::Matrix<std::int64_t, Eigen::Dynamic, Eigen::Dynam
 /// \brief Rows (i, b_1..b_v) of the canonical order of the order-v entries for n (active)
 /// joints in a frame. \note allocates.
 inline DerivativeIndex derivativeIndex(Frame frame, int n, int v) {
-  if (v < 1 || v > kMaxOrder) internal::fail("order must be in 1..", kMaxOrder, "; got ", v);
+  checkOrder(v);
   DerivativeIndex index(internal::entryCount(n, v, frame), v + 1);
   internal::forEachEntry(frame, n, v, [&](int i, const int* b, std::int64_t c) {
     if ((c & 0xFFFF) == 0xFFFF) internal::pollCancel();  // tables of up to gigabytes
@@ -349,9 +349,7 @@ ScrewDerivativesTpl<S> screwDerivatives(const ChainTpl<S>& chain,
                                         int order,
                                         Frame frame = Frame::Spatial,
                                         int body = -1) {
-  if (order < 1 || order > kMaxOrder) {
-    internal::fail("order must be an integer in 1..", kMaxOrder, "; got ", order);
-  }
+  checkOrder(order);
   DataTpl<S> data(chain, order, frame, body);
   computeScrewDerivatives(chain, data, q, order);
   ScrewDerivativesTpl<S> out;

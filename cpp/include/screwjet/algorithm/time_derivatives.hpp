@@ -179,6 +179,39 @@ void computeTwistDerivatives(const ChainTpl<S>& chain,
   });
 }
 
+/// \brief The twist derivatives of every body at once: for r = 0..n-1, calls
+/// sink(r, twists) with twists (6 x (k + 1)) column m = d^m V_r / dt^m of body r in t.frame
+/// (body r's own frame and origin for body and hybrid), as computeTwistDerivatives with
+/// target body r would give. t must target the tip (t.kinematics.body = -1).
+/// \param[in] qs  (k + 2) x n rows q, q', ..., q^(k+1); k <= t.max_order.
+/// \throws std::invalid_argument for a bad qs or a t built for a target body.
+/// \note no heap allocation; one recursion over the chain for all bodies.
+template <typename S, typename Sink>
+void computeEveryBodyTwistDerivatives(
+    const ChainTpl<S>& chain,
+    TimeDataTpl<S>& t,
+    const Eigen::Ref<const RowMatrixX<typename ChainTpl<S>::Scalar>>& qs,
+    Sink&& sink) {
+  if (t.kinematics.body >= 0) {
+    internal::fail(
+        "computeEveryBodyTwistDerivatives: expected a TimeData for the tip, got one "
+        "for body ",
+        t.kinematics.body);
+  }
+  const int k = internal::startMotion(chain, t, qs, 2);
+  internal::bodyPosesKernel<S>(chain, t.kinematics);
+  const int n = chain.dof();
+  internal::withOrder<0>(k, [&](auto K) {
+    constexpr int kK = decltype(K)::value;
+    internal::timeRecursion<kK>(t, qs, n);
+    for (int r = 0; r < n; ++r) {
+      const SE3Tpl<S>& F = t.kinematics.poses[std::size_t(r)];
+      internal::targetTwists<kK>(t, r, F, F.p);
+      sink(r, t.twists.leftCols(kK + 1));
+    }
+  });
+}
+
 /// \brief Time derivatives of the target Jacobian: t.jacobian_rates[m] = d^m J / dt^m (6 x n)
 /// in t.frame, m = 0..k. spatial: S_i^(m) from the recursion; body: Ad(F^-1) D^m S_i;
 /// hybrid: H_i^(m) = S_i^(m) + sum_l C(m, l) N(p^(l)) S_i^(m-l) (MATH.md §6).

@@ -7,6 +7,7 @@
 
 #include "screwjet/config.hpp"
 #include "screwjet/core/errors.hpp"
+#include "screwjet/core/order.hpp"
 
 namespace screwjet::internal {
 
@@ -35,10 +36,7 @@ decltype(auto) withOrderImpl(int order, F&& f, std::integer_sequence<int, Offset
 template <int MinOrder = 1, int MaxOrder = kMaxOrder, typename F>
 decltype(auto) withOrder(int order, F&& f) {
   static_assert(0 <= MinOrder && MinOrder <= MaxOrder, "empty order range");
-  if (order < MinOrder || order > MaxOrder) {
-    fail("order must be an integer in ", MinOrder, "..", MaxOrder, " (SCREWJET_MAX_ORDER); got ",
-         order);
-  }
+  checkOrder(order, MinOrder, MaxOrder);
   return withOrderImpl<MinOrder>(order, std::forward<F>(f),
                                  std::make_integer_sequence<int, MaxOrder - MinOrder + 1>{});
 }

@@ -45,6 +45,16 @@ SE3Tpl<S> validatePose(const Matrix4<S>& m, const char* what, int index, S tol) 
 
 }  // namespace internal
 
+/// \brief A 4 x 4 matrix as a rigid pose: checked (finite, last row (0, 0, 0, 1), R
+/// orthonormal with det +1, within tol) and R projected onto SO(3).
+/// \throws std::invalid_argument naming `name` and what is wrong.
+template <typename S>
+SE3Tpl<S> rigidPose(const Matrix4<S>& m,
+                    const char* name = "T",
+                    S tol = Tolerances<S>{}.unit_norm) {
+  return internal::validatePose<S>(m, name, -1, tol);
+}
+
 /// \brief An immutable serial chain of n one-DOF joints (MATH.md §2).
 ///
 /// Joint r (0-based here) connects body r-1 (ground for r = 0) to body r. Both descriptions

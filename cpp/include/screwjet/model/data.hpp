@@ -10,6 +10,7 @@
 #include "screwjet/config.hpp"
 #include "screwjet/core/errors.hpp"
 #include "screwjet/core/multiset.hpp"
+#include "screwjet/core/order.hpp"
 #include "screwjet/core/se3.hpp"
 #include "screwjet/model/chain.hpp"
 
@@ -87,10 +88,7 @@ struct DataTpl {
                    int body_ = -1,
                    std::size_t memory_limit = kDefaultMemoryLimit)
       : dof_(chain.dof()), max_order(max_order_), body(body_), frame(frame_) {
-    if (max_order < 0 || max_order > kMaxOrder) {
-      internal::fail("order must be an integer in 1..", kMaxOrder, " (SCREWJET_MAX_ORDER); got ",
-                     max_order);
-    }
+    checkOrder(max_order, 0);  // 0: the joint screws alone
     if (body < -1 || body >= dof_) {
       internal::fail("body must be -1 (the tip) or a body index in 0..", dof_ - 1,
                      "; got ", body);

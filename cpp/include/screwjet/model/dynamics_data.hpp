@@ -8,6 +8,7 @@
 
 #include "screwjet/core/errors.hpp"
 #include "screwjet/core/multiset.hpp"
+#include "screwjet/core/order.hpp"
 #include "screwjet/core/se3.hpp"
 #include "screwjet/model/data.hpp"
 #include "screwjet/model/dynamic_model.hpp"
@@ -90,14 +91,8 @@ struct DynamicsDataTpl {
         max_order(max_order_),
         derivative_order(derivative_order_),
         time(chain, 0, Frame::Spatial) {
-    if (max_order < 0 || max_order > kMaxOrder) {
-      internal::fail("order of the time derivatives must be in 0..", kMaxOrder, "; got ",
-                     max_order);
-    }
-    if (derivative_order < 0 || derivative_order > kMaxOrder) {
-      internal::fail("order must be an integer in 1..", kMaxOrder, " (SCREWJET_MAX_ORDER); got ",
-                     derivative_order);
-    }
+    checkOrder(max_order, 0);
+    checkOrder(derivative_order, 0);  // 0: no mass-matrix derivatives
     const int n = dof_;
     const int K = max_order + 1;  // twist series V^(0..K)
     time.max_order = K;

@@ -8,6 +8,7 @@
 #include "screwjet/config.hpp"
 #include "screwjet/core/errors.hpp"
 #include "screwjet/core/multiset.hpp"
+#include "screwjet/core/order.hpp"
 #include "screwjet/model/chain.hpp"
 #include "screwjet/model/data.hpp"
 
@@ -33,9 +34,7 @@ struct FkDataTpl {
             int body = -1,
             std::size_t memory_limit = kDefaultMemoryLimit)
       : kinematics(chain, 0, Frame::Spatial, body), max_order(max_order_) {
-    if (max_order < 1 || max_order > kMaxOrder) {
-      internal::fail("order must be an integer in 1..", kMaxOrder, "; got ", max_order);
-    }
+    checkOrder(max_order);
     const int na = kinematics.active_joints;
     long double bytes = 0;
     for (int v = 1; v <= max_order; ++v)

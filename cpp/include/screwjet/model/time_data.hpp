@@ -6,6 +6,7 @@
 
 #include "screwjet/config.hpp"
 #include "screwjet/core/errors.hpp"
+#include "screwjet/core/order.hpp"
 #include "screwjet/model/data.hpp"
 
 namespace screwjet {
@@ -48,9 +49,7 @@ struct TimeDataTpl {
         max_order(k),
         frame(frame_),
         kinematics(chain, 0, frame_, body) {
-    if (k < 0 || k > kMaxOrder) {
-      internal::fail("order of the time derivatives must be in 0..", kMaxOrder, "; got ", k);
-    }
+    checkOrder(k, 0);
     const int n = dof_;
     screw_rates.assign(std::size_t(k) + 1, Matrix6X<Scalar>::Zero(6, n));
     body_twists.assign(std::size_t(k) + 1, Matrix6X<Scalar>::Zero(6, n));
