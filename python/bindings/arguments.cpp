@@ -98,9 +98,12 @@ long long parseInt(const py::handle& obj,
 int parseOrder(const py::handle& obj, int lo, int hi, const char* name) {
   long long value = 0;
   if (exactIntInRange(obj, lo, hi, &value)) return int(value);
-  return int(parseInt(obj, name, lo, hi,
-                      "an int in " + std::to_string(lo) + ".." + std::to_string(hi)
-                          + (hi == kMaxOrder ? " (screwjet.MAX_ORDER)" : "")));
+  // The type here (an int, not a bool; an int too large for C++ is refused as a value), the
+  // range by screwjet::checkOrder, the one check and wording of an order.
+  constexpr long long kMax = std::numeric_limits<long long>::max();
+  value = parseInt(obj, name, -kMax, kMax, orderRangeText(lo, hi));
+  checkOrder(value, lo, hi, name);
+  return int(value);
 }
 
 int parseThreads(const py::handle& obj) {

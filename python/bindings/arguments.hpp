@@ -53,7 +53,8 @@ long long parseInt(const py::handle& obj,
                    long long hi,
                    const std::string& expected);
 
-/// A derivative order in lo..hi ("order: expected an int in 1..8 (screwjet.MAX_ORDER)").
+/// A derivative order in lo..hi: its type checked here, its range by screwjet::checkOrder
+/// ("order: expected an int in 1..8 (screwjet.MAX_ORDER), got 9").
 int parseOrder(const py::handle& obj, int lo, int hi, const char* name = "order");
 
 /// num_threads: an int in 1..1024.

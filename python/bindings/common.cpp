@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Argument parsing and the workspace pool shared by all bindings.
+// Frame names, numpy input checks and output arrays shared by all bindings.
 #include "common.hpp"
 
 #include <algorithm>
@@ -9,16 +9,6 @@
 #include <sstream>
 
 namespace screwjet::python {
-
-std::atomic<std::size_t>& pooledBytes() {
-  static std::atomic<std::size_t> bytes{0};
-  return bytes;
-}
-
-std::size_t& memoryLimit() {
-  static std::size_t limit = kDefaultMemoryLimit;
-  return limit;
-}
 
 Frame parseFrame(const py::handle& frame) {
   if (PyUnicode_Check(frame.ptr())) {
@@ -243,73 +233,6 @@ void checkWorkspace(int active, int order, Frame frame, long double output_bytes
        << memoryLimit() << " bytes; lower the order or raise screwjet.set_memory_limit";
     throw py::value_error(os.str());
   }
-}
-
-template <>
-std::unique_ptr<Data> makeWorkspace<Data>(const Chain& chain, const WorkspaceKey& key) {
-  return std::make_unique<Data>(chain, std::get<1>(key), Frame(std::get<0>(key)), std::get<2>(key),
-                                memoryLimit());
-}
-
-template <>
-std::unique_ptr<TimeData> makeWorkspace<TimeData>(const Chain& chain, const WorkspaceKey& key) {
-  return std::make_unique<TimeData>(chain, std::get<1>(key), Frame(std::get<0>(key)),
-                                    std::get<2>(key));
-}
-
-template <>
-std::unique_ptr<FkData> makeWorkspace<FkData>(const Chain& chain, const WorkspaceKey& key) {
-  return std::make_unique<FkData>(chain, std::get<1>(key), std::get<2>(key), memoryLimit());
-}
-
-// DynamicsData keys: (Spatial, k, -1) for time derivatives of tau up to k (k = 0: the plain
-// motion equations), (Body, v, -1) for mass-matrix derivatives of order v.
-template <>
-std::unique_ptr<DynamicsData> makeWorkspace<DynamicsData>(const Chain& chain, const WorkspaceKey& key) {
-  const bool derivatives = Frame(std::get<0>(key)) == Frame::Body;
-  const int order = std::get<1>(key);
-  return std::make_unique<DynamicsData>(chain, derivatives ? 0 : order, derivatives ? order : 0,
-                                        memoryLimit());
-}
-
-std::shared_ptr<const DenseLayout> DenseLayoutCache::get(Frame frame, int order, int body) {
-  constexpr long double kMaxLayoutBytes = 16.0L * 1024 * 1024;
-  constexpr std::size_t kMaxLayouts = 16;  // per chain: frames x orders x bodies in use
-  const int n = dof_, active = body < 0 ? n : body + 1;
-  const long double bytes = DenseLayout::estimateBytes(n, order);
-  if (bytes > kMaxLayoutBytes || bytes > (long double)memoryLimit() / 8) return nullptr;
-  const WorkspaceKey key{int(frame), order, body};
-  std::lock_guard<std::mutex> lock(mutex_);
-  auto found = layouts_.find(key);
-  if (found != layouts_.end()) return found->second;
-  if (layouts_.size() >= kMaxLayouts) return nullptr;
-  auto layout = std::make_shared<const DenseLayout>(frame, active, n, order);
-  layouts_.emplace(key, layout);
-  return layout;
-}
-
-std::size_t workspaceBytes(const Data& w) {
-  return Data::estimateBytes(w.active_joints, w.max_order, w.frame);
-}
-
-std::size_t workspaceBytes(const TimeData& w) {
-  return std::size_t(w.dof()) * std::size_t(w.max_order + 1) * 3 * 6 * sizeof(double);
-}
-
-std::size_t workspaceBytes(const DynamicsData& w) {
-  const std::size_t n = std::size_t(w.dof());
-  std::size_t bytes = (n * 3 * 36 + n * 12 * 6 + 5 * n * n) * sizeof(double);
-  bytes += std::size_t(w.max_order + 2) * (2 * 6 * n + 6 * n + 3 * 36) * sizeof(double);
-  for (const auto& b : w.bodies) bytes += Data::estimateBytes(b.active_joints, b.max_order, b.frame);
-  for (const auto& m : w.mass_derivatives) bytes += std::size_t(m.size()) * sizeof(double);
-  for (const auto& m : w.weighted) bytes += std::size_t(m.size()) * sizeof(double);
-  return bytes;
-}
-
-std::size_t workspaceBytes(const FkData& w) {
-  std::size_t bytes = 0;
-  for (const auto& b : w.blocks) bytes += std::size_t(b.size()) * sizeof(double);
-  return bytes;
 }
 
 }  // namespace screwjet::python

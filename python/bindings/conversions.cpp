@@ -51,8 +51,7 @@ Matrix4<double> matrix4(const py::handle& obj, const char* name) {
 }
 
 SE3 rigidPose(const py::handle& obj, const char* name) {
-  return internal::validatePose<double>(matrix4(obj, name), name, -1,
-                                        Tolerances<double>{}.unit_norm);
+  return screwjet::rigidPose<double>(matrix4(obj, name), name);
 }
 
 Matrix6X<double> screwSet(const py::handle& obj, const char* name) {

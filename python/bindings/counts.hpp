@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Entry counts that do not saturate: the exact count as a Python int (entry_count) and a
-// long double estimate for size checks and their messages (internal::entryCount stops at
+// long double estimate for size checks and their messages (compactEntryCount stops at
 // INT64_MAX, which is right for refusing sizes but wrong as a reported number).
 #pragma once
 

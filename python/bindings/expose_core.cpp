@@ -57,11 +57,10 @@ void exposeCore(py::module_& m) {
   m.def(
       "exp_screw",
       [](const py::object& X, const py::object& t_arg) {
-        const auto v = internal::validateScrew<double>(vector6(X, "X"), 0, std::nullopt, {});
-        const double t = parseFinite(t_arg, "t");
-        return finiteResult(
-            Matrix4<double>(expScrew(v.screw, t, v.type == JointType::Prismatic).homogeneous()),
-            "exp_screw");
+        // The type of t here, its value (finite) and the screw in expJointScrew.
+        const double t = parseNumber(t_arg, "t", "a finite real number");
+        return finiteResult(Matrix4<double>(expJointScrew(vector6(X, "X"), t).homogeneous()),
+                            "exp_screw");
       },
       py::arg("X"), py::arg("t"),
       R"doc(exp(hat(X) t) in closed form for a joint screw X: unit w (revolute, helical: Rodrigues)

@@ -1,63 +1,39 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // screw_derivatives (compact values + index), its dense export, jacobian_derivative.
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 #include "common.hpp"
 #include "counts.hpp"
+#include "dense_export.hpp"
 #include "lifecycle.hpp"
 
 namespace screwjet::python {
 
 namespace {
 
-std::string denseShapeText(py::ssize_t batch, int n, int order) {
-  std::ostringstream os;
-  os << "(";
-  if (batch >= 0) os << batch << ", ";
-  os << "6";
-  for (int k = 0; k <= order; ++k) os << ", " << n;
-  os << ")";
-  return os.str();
-}
-
-// Shape (B?, 6, n, ..., n) after checking its size against the limit, before allocating
-// (limit SIZE_MAX for a caller's own out= array: nothing is allocated then).
-std::vector<py::ssize_t> denseShape(
-    py::ssize_t batch, int n, int order, long double entries, std::size_t limit) {
-  const long double bytes = (long double)denseScalarCount(n, order) * sizeof(double) *
-                            (long double)(batch >= 0 ? std::max<py::ssize_t>(batch, 1) : 1);
-  if (bytes > (long double)limit) {
-    std::ostringstream os;
-    os << "the dense order-" << order << " tensor " << denseShapeText(batch, n, order) << " needs "
-       << bytes << " bytes, over the limit of " << limit
-       << " bytes (max_bytes= or screwjet.set_memory_limit); the compact form "
-          "screw_derivatives(...).values with .index holds the same information in "
-       << entries << " columns";
-    throw py::value_error(os.str());
-  }
-  std::vector<py::ssize_t> shape;
-  shape.reserve(std::size_t(order) + 3);
-  if (batch >= 0) shape.push_back(batch);
-  shape.push_back(6);
-  for (int k = 0; k <= order; ++k) shape.push_back(n);
-  return shape;
-}
+constexpr const char* kCompactForm = "screw_derivatives(...).values with .index";
 
 // The derivatives up to `order` of every configuration of q (GIL released, worker threads),
 // each handed to sink(data, b) while its workspace holds them.
+// `entries` is the column count of the order-`order` block (the work of one configuration).
 template <typename Sink>
-void derivativesOfBatch(const PyChain& c, const Configurations& q, Frame frame, int order,
-                        int body, int num_threads, Sink&& sink) {
+void derivativesOfBatch(const PyChain& c,
+                        const Configurations& q,
+                        Frame frame,
+                        int order,
+                        int body,
+                        std::int64_t entries,
+                        int num_threads,
+                        Sink&& sink) {
   const int n = c.chain().dof();
-  runBatch(c, frame, order, body, q.count(), num_threads,
+  runBatch(c, KinematicsKey{frame, order, body}, q.count(), num_threads, (long double)entries,
            [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
              for (py::ssize_t b = b0; b < b1; ++b) {
-               internal::jointScrewsKernel<double>(c.chain(), d,
-                                                   Eigen::Map<const Eigen::VectorXd>(q.row(b), n));
-               internal::withOrder(order,
-                                   [&](auto k) { internal::derivativesUpTo<decltype(k)::value>(d); });
+               computeScrewDerivatives(c.chain(), d, Eigen::Map<const Eigen::VectorXd>(q.row(b), n),
+                                       order);
                sink(d, b);
              }
            });
@@ -83,15 +59,14 @@ struct ScrewDerivatives {
   int body;
   Frame frame;
   py::ssize_t batch;
-  std::shared_ptr<DenseLayoutCache> layouts;
+  std::int64_t entries;  // m, the columns of values, counted once
+  std::shared_ptr<DenseExporterCache> exporters;
   py::object index_cache = py::none();
-
-  std::int64_t entries() const { return internal::entryCount(active, order, frame); }
 
   py::object index() {
     if (index_cache.is_none()) {
       DerivativeIndex idx;
-      buildIndexTable(entries(), [&] { idx = derivativeIndex(frame, active, order); });
+      buildIndexTable(entries, [&] { idx = derivativeIndex(frame, active, order); });
       py::array_t<std::int64_t> out =
           emptyIndexArray({py::ssize_t(idx.rows()), py::ssize_t(idx.cols())});
       std::copy(idx.data(), idx.data() + idx.size(), out.mutable_data());
@@ -102,26 +77,9 @@ struct ScrewDerivatives {
   }
 
   py::array_t<double> dense(const py::object& max_bytes) const {
-    const std::size_t limit = parseMaxBytes(max_bytes);
-    py::array_t<double> out = emptyArray(
-        denseShape(batch, dof, order, approximateEntryCount(active, order, frame), limit), limit);
-    const std::int64_t m = entries();
-    const std::size_t per = denseScalarCount(dof, order);
-    const double* src = values.data();
-    double* dst = out.mutable_data();
-    const py::ssize_t count = batch >= 0 ? batch : 1;
-    const auto layout = layouts->get(frame, order, body);
-    // A poll (Ctrl-C) about every 2 MB written; a large tensor polls within writeDense too.
-    const py::ssize_t poll_every =
-        py::ssize_t(std::max<std::size_t>(1, (std::size_t(1) << 18) / per));
-    runInterruptible([&] {
-      for (py::ssize_t b = 0; b < count; ++b) {
-        if (b % poll_every == poll_every - 1) internal::pollCancel();
-        layouts->write(layout.get(), Eigen::Map<const Block6<double>>(src + 6 * m * b, 6, m), frame,
-                       order, body, dst + per * std::size_t(b));
-      }
-    });
-    return out;
+    const auto exporter = exporters->get(frame, order, body);
+    return denseArray(DenseRequest{batch, {6}, exporter->pattern(), kCompactForm}, *exporter,
+                      values, max_bytes);
   }
 };
 
@@ -133,15 +91,16 @@ py::tuple screwDerivativesState(const ScrewDerivatives& d) {
 ScrewDerivatives screwDerivativesFromState(const py::handle& state) {
   return rebuildFromState("ScrewDerivatives", [&] {
     const py::tuple t = checkedState(state, 6);
-    const int order = stateInt(t, 2, "order", 1, kMaxOrder);
+    const int order = parseOrder(t[2], 1, kMaxOrder);
     const Frame frame = parseFrame(t[3]);
     const int dof = stateInt(t, 4, "dof", 1, std::numeric_limits<int>::max());
     const int body = t[5].is_none() ? -1 : stateInt(t, 5, "body", 0, dof - 1);
     const int active = body < 0 ? dof : body + 1;
-    const auto m = py::ssize_t(internal::entryCount(active, order, frame));
-    auto [values, batch] = stateArray(t[1], {6, m}, "values");
-    return ScrewDerivatives{values, order, dof,   active,
-                            body,   frame, batch, std::make_shared<DenseLayoutCache>(dof)};
+    const std::int64_t m = compactEntryCount(active, order, frame);
+    auto [values, batch] = stateArray(t[1], {6, py::ssize_t(m)}, "values");
+    return ScrewDerivatives{values, order, dof,
+                            active, body,  frame,
+                            batch,  m,     std::make_shared<DenseExporterCache>(dof)};
   });
 }
 
@@ -175,7 +134,7 @@ dense() : the (6, n, n, ..., n) tensor.)doc")
                                                  : py::object(py::int_(d.body));
                              })
       .def(
-          "__len__", [](const ScrewDerivatives& d) { return d.entries(); },
+          "__len__", [](const ScrewDerivatives& d) { return d.entries; },
           "Number m of distinct entries.")
       .def("dense", &ScrewDerivatives::dense, py::arg("max_bytes") = py::none(),
            R"doc(The dense tensor D (6, n, n, ..., n) (or (B, 6, n, ...)), order trailing n-axes:
@@ -186,7 +145,7 @@ pattern. Its size is checked first: above max_bytes (default screwjet.get_memory
            [](const ScrewDerivatives& d) {
              return "ScrewDerivatives(order=" + std::to_string(d.order) + ", frame='"
                     + frameName(d.frame) + "', dof=" + std::to_string(d.dof)
-                    + ", entries=" + std::to_string(d.entries()) + ")";
+                    + ", entries=" + std::to_string(d.entries) + ")";
            })
       .def(py::pickle(&screwDerivativesState, &screwDerivativesFromState));
 
@@ -207,20 +166,22 @@ pattern. Its size is checked first: above max_bytes (default screwjet.get_memory
                        approximateEntryCount(active, order, frame) * 6 * 8
                            * (long double)std::max<py::ssize_t>(q.count(), 1),
                        batchThreads(q.count(), num_threads));
-        const std::int64_t mcols = internal::entryCount(active, order, frame);
+        const std::int64_t mcols = compactEntryCount(active, order, frame);
         const py::ssize_t m6 = 6 * py::ssize_t(mcols);
         // C order: the component-major blocks are copied whole.
         std::vector<py::ssize_t> shape{6, py::ssize_t(mcols)};
         if (q.batch >= 0) shape.insert(shape.begin(), q.batch);
         py::array_t<double> values = emptyArray(shape);
         double* o = values.mutable_data();
-        derivativesOfBatch(c, q, frame, order, body, num_threads, [&](const Data& d, py::ssize_t b) {
-          const double* block = d.derivatives[std::size_t(order)].data();
-          copyPolled(block, block + m6, o + m6 * b);
-        });
+        derivativesOfBatch(c, q, frame, order, body, mcols, num_threads,
+                           [&](const Data& d, py::ssize_t b) {
+                             const double* block = d.derivatives[std::size_t(order)].data();
+                             copyPolled(block, block + m6, o + m6 * b);
+                           });
         requireFiniteResult(values, "screw_derivatives", {q.array});
         makeReadOnly(values);
-        return ScrewDerivatives{values, order, n, active, body, frame, q.batch, c.denseLayouts()};
+        return ScrewDerivatives{
+            values, order, n, active, body, frame, q.batch, mcols, c.denseExporters()};
       },
       py::arg("chain"), py::arg("q"), py::arg("order"), py::arg("frame") = "spatial",
       py::arg("body") = py::none(), py::arg("num_threads") = 1,
@@ -269,23 +230,23 @@ ValueError
         const int body = parseBody(body_obj, n);
         const int active = body < 0 ? n : body + 1;
         // The dense size first (its error points to the compact form), then the workspaces.
+        const CompactPattern pattern = CompactPattern::screwEntries(frame, active, n, order);
         const std::size_t limit =
             out_obj.is_none() ? parseMaxBytes(max_bytes) : std::numeric_limits<std::size_t>::max();
         const std::vector<py::ssize_t> shape =
-            denseShape(q.batch, n, order, approximateEntryCount(active, order, frame), limit);
+            denseShape(DenseRequest{q.batch, {6}, pattern, kCompactForm}, limit);
         checkWorkspace(active, order, frame, 0, batchThreads(q.count(), num_threads));
         py::array_t<double> out = outputArray(out_obj, shape, q.array, limit);
-        const std::size_t per = denseScalarCount(n, order);
+        const auto exporter = c.denseExporters()->get(frame, order, body);
+        const std::size_t per = exporter->denseScalars(6);
         double* o = out.mutable_data();
-        const auto layout = c.denseLayouts()->get(frame, order, body);
         std::atomic<bool> overflowed{false};  // checked on the compact block, while it is hot
-        derivativesOfBatch(c, q, frame, order, body, num_threads,
+        derivativesOfBatch(c, q, frame, order, body, pattern.columns(), num_threads,
                            [&](const Data& d, py::ssize_t b) {
                              const auto& block = d.derivatives[std::size_t(order)];
                              if (!allFinite(block.data(), std::size_t(block.size())))
                                overflowed = true;
-                             c.denseLayouts()->write(layout.get(), block, frame, order, body,
-                                                     o + per * std::size_t(b));
+                             exporter->write(block, o + per * std::size_t(b));
                            });
         if (overflowed) throwOverflow("jacobian_derivative", {q.array});
         return out;
@@ -329,7 +290,7 @@ across calls spares the page faults of a fresh large array.)doc");
           throw py::value_error(os.str());
         }
         DerivativeIndex idx;
-        buildIndexTable(internal::entryCount(n, order, f),
+        buildIndexTable(compactEntryCount(n, order, f),
                         [&] { idx = derivativeIndex(f, n, order); });
         py::array_t<std::int64_t> out =
             emptyIndexArray({py::ssize_t(idx.rows()), py::ssize_t(idx.cols())});

@@ -23,11 +23,12 @@ void exposeKinematics(py::module_& m) {
         const Configurations q = asConfigurations(q_obj, c.chain().dof());
         py::array_t<double> out = emptyArray(batchShape(q, {4, 4}));
         double* o = out.mutable_data();
-        runBatch(c, Frame::Spatial, 0, -1, q.count(), num_threads,
+        const int n = c.chain().dof();
+        runBatch(c, KinematicsKey{Frame::Spatial, 0, -1}, q.count(), num_threads, n,
                  [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
                    for (py::ssize_t b = b0; b < b1; ++b) {
-                     internal::jointPosesKernel<double>(
-                         c.chain(), d, Eigen::Map<const Eigen::VectorXd>(q.row(b), d.dof()));
+                     computeTargetPose(c.chain(), d,
+                                       Eigen::Map<const Eigen::VectorXd>(q.row(b), n));
                      storePose(d.target, o + 16 * b);
                    }
                  });
@@ -57,11 +58,11 @@ Returns
         const Configurations q = asConfigurations(q_obj, n);
         py::array_t<double> out = emptyArray(batchShape(q, {n, 4, 4}));
         double* o = out.mutable_data();
-        runBatch(c, Frame::Spatial, 0, -1, q.count(), num_threads,
+        runBatch(c, KinematicsKey{Frame::Spatial, 0, -1}, q.count(), num_threads, n,
                  [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
                    for (py::ssize_t b = b0; b < b1; ++b) {
-                     internal::forwardKinematicsKernel<double>(
-                         c.chain(), d, Eigen::Map<const Eigen::VectorXd>(q.row(b), n));
+                     forwardKinematics(c.chain(), d,
+                                       Eigen::Map<const Eigen::VectorXd>(q.row(b), n));
                      for (int r = 0; r < n; ++r)
                        storePose(d.poses[std::size_t(r)], o + 16 * (b * n + r));
                    }
@@ -88,11 +89,12 @@ Returns
         const int body = parseBody(body_obj, n);
         py::array_t<double> out = emptyArray(batchShape(q, {6, n}));
         double* o = out.mutable_data();
-        runBatch(c, frame, 0, body, q.count(), num_threads,
+        const int active = body < 0 ? n : body + 1;
+        runBatch(c, KinematicsKey{frame, 0, body}, q.count(), num_threads, active,
                  [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
                    for (py::ssize_t b = b0; b < b1; ++b) {
-                     internal::jointScrewsKernel<double>(c.chain(), d,
-                                                         Eigen::Map<const Eigen::VectorXd>(q.row(b), n));
+                     computeJointScrews(c.chain(), d,
+                                        Eigen::Map<const Eigen::VectorXd>(q.row(b), n));
                      Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(o + 6 * n * b, 6, n) =
                          d.screws;
                    }

@@ -1,116 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // fk_derivatives, fk_taylor, screw_taylor (MATH.md §5) and inverse_kinematics_derivatives.
 #include <algorithm>
-#include <limits>
 #include <sstream>
 
 #include "common.hpp"
 #include "conversions.hpp"
-#include "lifecycle.hpp"
+#include "multiset_derivatives.hpp"
 
 namespace screwjet::python {
 
-namespace {
-
-/// The distinct order-v partial derivatives of the target pose f(q).
-struct FkDerivatives {
-  py::array_t<double> values;  // (4, 4, m) or (B, 4, 4, m)
-  int order;
-  int dof;
-  int active;
-  py::ssize_t batch;
-
-  std::int64_t entries() const { return internal::multisetCount(active, order); }
-
-  py::array_t<std::int64_t> index() const {
-    py::array_t<std::int64_t> out = emptyIndexArray({py::ssize_t(entries()), py::ssize_t(order)});
-    std::int64_t* o = out.mutable_data();
-    internal::forEachMultiset(active, order, [&](const int* b, std::int64_t c) {
-      std::copy(b, b + order, o + c * order);
-    });
-    return out;
-  }
-
-  py::array_t<double> dense(const py::object& max_bytes) const {
-    const std::size_t limit = parseMaxBytes(max_bytes);
-    long double count = 16 * (long double)(batch >= 0 ? std::max<py::ssize_t>(batch, 1) : 1);
-    for (int k = 0; k < order; ++k) count *= dof;
-    if (count * sizeof(double) > (long double)limit) {
-      std::ostringstream os;
-      os << "the dense order-" << order << " fk derivative tensor needs " << count * sizeof(double)
-         << " bytes, over the limit of " << limit << " bytes; use .values with .index";
-      throw py::value_error(os.str());
-    }
-    std::vector<py::ssize_t> shape;
-    if (batch >= 0) shape.push_back(batch);
-    shape.push_back(4);
-    shape.push_back(4);
-    std::size_t per = 1;
-    for (int k = 0; k < order; ++k) {
-      shape.push_back(dof);
-      per *= std::size_t(dof);
-    }
-    py::array_t<double> out = emptyArray(shape, limit);
-    double* o = out.mutable_data();
-    std::fill(o, o + out.size(), 0.0);
-    const std::int64_t m = entries();
-    const double* src = values.data();
-    for (py::ssize_t b = 0; b < (batch >= 0 ? batch : 1); ++b) {
-      internal::forEachMultiset(active, order, [&](const int* idx, std::int64_t c) {
-        std::array<int, kMaxOrder> perm{};
-        std::copy(idx, idx + order, perm.begin());
-        do {
-          std::size_t offset = 0;
-          for (int k = 0; k < order; ++k) offset = offset * std::size_t(dof) + std::size_t(perm[std::size_t(k)]);
-          for (int e = 0; e < 16; ++e) {
-            o[(std::size_t(b) * 16 + std::size_t(e)) * per + offset] = src[(b * 16 + e) * m + c];
-          }
-        } while (std::next_permutation(perm.begin(), perm.begin() + order));
-      });
-    }
-    return out;
-  }
-};
-
-py::tuple fkDerivativesState(const FkDerivatives& d) {
-  return py::make_tuple(1, d.values, d.order, d.dof, d.active);
-}
-
-FkDerivatives fkDerivativesFromState(const py::handle& state) {
-  return rebuildFromState("FkDerivatives", [&] {
-    const py::tuple t = checkedState(state, 5);
-    const int order = stateInt(t, 2, "order", 1, kMaxOrder);
-    const int dof = stateInt(t, 3, "dof", 1, std::numeric_limits<int>::max());
-    const int active = stateInt(t, 4, "active", 1, dof);
-    const auto m = py::ssize_t(internal::multisetCount(active, order));
-    auto [values, batch] = stateArray(t[1], {4, 4, m}, "values");
-    return FkDerivatives{values, order, dof, active, batch};
-  });
-}
-
-}  // namespace
-
 void exposeTaylor(py::module_& m) {
-  py::class_<FkDerivatives>(m, "FkDerivatives",
-                            R"doc(Distinct order-v partial derivatives of the target pose f(q).
-
-Attributes
-----------
-values : (4, 4, m) array, or (B, 4, 4, m)
-    [:, :, c] = d^v f / dq_b1 ... dq_bv for the row c = (b_1, ..., b_v) of `index`
-    (last row zero). MATH.md §5: hat(S_b1) hat(S_b2) ... hat(S_bv) f for sorted b.
-index : (m, v) int64 array
-    Sorted multisets of joints (0-based), colex order; m = C(n + v - 1, v).
-dense() : the (4, 4, n, ..., n) tensor.)doc")
-      .def_property_readonly("values", [](const FkDerivatives& d) { return d.values; })
-      .def_property_readonly("index", &FkDerivatives::index)
-      .def_readonly("order", &FkDerivatives::order)
-      .def_readonly("dof", &FkDerivatives::dof)
-      .def("__len__", [](const FkDerivatives& d) { return d.entries(); })
-      .def("dense", &FkDerivatives::dense, py::arg("max_bytes") = py::none(),
-           "The dense (4, 4, n, ..., n) tensor (or (B, 4, 4, ...)), symmetric in the joint axes.")
-      .def(py::pickle(&fkDerivativesState, &fkDerivativesFromState));
-
   m.def(
       "fk_derivatives",
       [](const py::object& chain_arg, const py::object& q_obj, const py::object& order_arg,
@@ -122,7 +21,7 @@ dense() : the (4, 4, n, ..., n) tensor.)doc")
         const Configurations q = asConfigurations(q_obj, n);
         const int body = parseBody(body_obj, n);
         const int active = body < 0 ? n : body + 1;
-        const std::int64_t mcols = internal::multisetCount(active, order);
+        const std::int64_t mcols = multisetEntryCount(active, order);
         const long double bytes =
             (long double)mcols * 16 * 8 * (long double)std::max<py::ssize_t>(q.count(), 1);
         if (bytes > (long double)memoryLimit()) {
@@ -136,24 +35,23 @@ dense() : the (4, 4, n, ..., n) tensor.)doc")
         if (q.batch >= 0) shape.insert(shape.begin(), q.batch);
         py::array_t<double> values = emptyArray(shape);
         double* o = values.mutable_data();
-        runBatch<FkData>(c, Frame::Spatial, order, body, q.count(), num_threads,
-                         [&](FkData& fd, py::ssize_t b0, py::ssize_t b1) {
-                           for (py::ssize_t b = b0; b < b1; ++b) {
-                             computeFkDerivatives(c.chain(), fd,
-                                                  Eigen::Map<const Eigen::VectorXd>(q.row(b), n),
-                                                  order);
-                             const PoseBlocks<double>& blocks = fd.blocks[std::size_t(order)];
-                             double* ob = o + b * 16 * mcols;
-                             std::fill(ob, ob + 16 * mcols, 0.0);
-                             for (int r = 0; r < 3; ++r)
-                               for (int col = 0; col < 4; ++col)
-                                 for (std::int64_t e = 0; e < mcols; ++e)
-                                   ob[(r * 4 + col) * mcols + e] = blocks(col * 3 + r, e);
-                           }
-                         });
+        runBatch(c, PoseDerivativeKey{order, body}, q.count(), num_threads, (long double)mcols,
+                 [&](FkData& fd, py::ssize_t b0, py::ssize_t b1) {
+                   for (py::ssize_t b = b0; b < b1; ++b) {
+                     computeFkDerivatives(c.chain(), fd,
+                                          Eigen::Map<const Eigen::VectorXd>(q.row(b), n), order);
+                     const PoseBlocks<double>& blocks = fd.blocks[std::size_t(order)];
+                     double* ob = o + b * 16 * mcols;
+                     std::fill(ob, ob + 16 * mcols, 0.0);
+                     for (int r = 0; r < 3; ++r)
+                       for (int col = 0; col < 4; ++col)
+                         for (std::int64_t e = 0; e < mcols; ++e)
+                           ob[(r * 4 + col) * mcols + e] = blocks(col * 3 + r, e);
+                   }
+                 });
         requireFiniteResult(values, "fk_derivatives", {q.array});
         makeReadOnly(values);
-        return FkDerivatives{values, order, n, active, q.batch};
+        return makeFkDerivatives(values, order, n, active, q.batch);
       },
       py::arg("chain"), py::arg("q"), py::arg("order"), py::arg("body") = py::none(),
       py::arg("num_threads") = 1,
@@ -183,21 +81,25 @@ one 3 x 4 cross-product block per distinct multiset. Returns FkDerivatives.)doc"
         py::array_t<double> out = emptyArray(shape);
         double* o = out.mutable_data();
         const Eigen::Map<const Eigen::VectorXd> q0(q.row(0), n);
-        runBatch(c, Frame::Spatial, 0, body, dq.count(), 1, [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
-          std::vector<Matrix4<double>> parts, scratch;
-          for (py::ssize_t b = b0; b < b1; ++b) {
-            fkTaylorTerms(c.chain(), d, q0, Eigen::Map<const Eigen::VectorXd>(dq.row(b), n), order, parts, scratch);
-            if (terms) {
-              for (int j = 0; j <= order; ++j) {
-                Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(o + 16 * j) = parts[std::size_t(j)];
-              }
-            } else {
-              Matrix4<double> sum = Matrix4<double>::Zero();
-              for (const auto& p : parts) sum += p;
-              Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(o + 16 * b) = sum;
-            }
-          }
-        });
+        runBatch(c, KinematicsKey{Frame::Spatial, 0, body}, dq.count(), 1, body < 0 ? n : body + 1,
+                 [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
+                   std::vector<Matrix4<double>> parts, scratch;
+                   for (py::ssize_t b = b0; b < b1; ++b) {
+                     fkTaylorTerms(c.chain(), d, q0,
+                                   Eigen::Map<const Eigen::VectorXd>(dq.row(b), n), order, parts,
+                                   scratch);
+                     if (terms) {
+                       for (int j = 0; j <= order; ++j) {
+                         Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(o + 16 * j) =
+                             parts[std::size_t(j)];
+                       }
+                     } else {
+                       Matrix4<double> sum = Matrix4<double>::Zero();
+                       for (const auto& p : parts) sum += p;
+                       Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(o + 16 * b) = sum;
+                     }
+                   }
+                 });
         requireFiniteResult(out, "fk_taylor", {q.array, dq.array});
         return out;
       },
@@ -237,15 +139,18 @@ Returns
           throw py::value_error("screw_taylor takes q and dq of shape (n,)");
         const Frame frame = parseFrame(frame_obj);
         const int body = parseBody(body_obj, n);
-        checkWorkspace(body < 0 ? n : body + 1, order, frame, 0);
+        const int active = body < 0 ? n : body + 1;
+        checkWorkspace(active, order, frame, 0);
         py::array_t<double> out = emptyArray({6, n});
         double* o = out.mutable_data();
-        runBatch(c, frame, order, body, 1, 1, [&](Data& d, py::ssize_t, py::ssize_t) {
-          Matrix6X<double> result(6, n);
-          screwTaylor(c.chain(), d, Eigen::Map<const Eigen::VectorXd>(q.row(0), n),
-                      Eigen::Map<const Eigen::VectorXd>(dq.row(0), n), order, result);
-          Eigen::Map<RowMatrixX<double>>(o, 6, n) = result;
-        });
+        runBatch(c, KinematicsKey{frame, order, body}, 1, 1,
+                 (long double)compactEntryCount(active, order, frame),
+                 [&](Data& d, py::ssize_t, py::ssize_t) {
+                   Matrix6X<double> result(6, n);
+                   screwTaylor(c.chain(), d, Eigen::Map<const Eigen::VectorXd>(q.row(0), n),
+                               Eigen::Map<const Eigen::VectorXd>(dq.row(0), n), order, result);
+                   Eigen::Map<RowMatrixX<double>>(o, 6, n) = result;
+                 });
         requireFiniteResult(out, "screw_taylor", {q.array, dq.array});
         return out;
       },
@@ -294,10 +199,13 @@ X_i(q + d) ~ sum_{v <= k} sum_b d_b1 ... d_bv / (mult(b)!) d^v X_i / dq_b (MATH.
         const int body = parseBody(body_obj, n);
         const Matrix6X<double> twists = Eigen::Map<const RowMatrixX<double>>(tw.data(), K, 6).transpose();
         RowMatrixX<double> qs;
-        runBatch<TimeData>(c, frame, std::max(K - 1, 0), body, 1, 1, [&](TimeData& t, py::ssize_t, py::ssize_t) {
-          inverseKinematicsDerivatives(c.chain(), t, Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(q.row(0), n)),
-                                       twists, null_space, ik_mode, rcond, qs);
-        });
+        runBatch(
+            c, TimeKey{frame, std::max(K - 1, 0), body}, 1, 1,
+            (long double)(body < 0 ? n : body + 1) * K, [&](TimeData& t, py::ssize_t, py::ssize_t) {
+              inverseKinematicsDerivatives(
+                  c.chain(), t, Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(q.row(0), n)),
+                  twists, null_space, ik_mode, rcond, qs);
+            });
         py::array_t<double> out = emptyArray({K, n});
         Eigen::Map<RowMatrixX<double>>(out.mutable_data(), K, n) = qs.bottomRows(K);
         requireFiniteResult(out, "inverse_kinematics_derivatives", {q.array, tw});

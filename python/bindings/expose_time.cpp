@@ -8,6 +8,10 @@ namespace screwjet::python {
 
 namespace {
 
+// The work of one sample, for runBatch: the (k + 1) derivatives of the screws of the active
+// joints.
+long double timeUnits(int active, int k) { return (long double)active * (k + 1); }
+
 std::vector<py::ssize_t> withBatch(const Motion& m, std::vector<py::ssize_t> tail) {
   if (m.batch >= 0) tail.insert(tail.begin(), m.batch);
   return tail;
@@ -35,32 +39,24 @@ void exposeTime(py::module_& m) {
         py::array_t<double> out = emptyArray(all_bodies ? withBatch(qs, {n, k + 1, 6}) : withBatch(qs, {k + 1, 6}));
         double* o = out.mutable_data();
         const py::ssize_t per = py::ssize_t(all_bodies ? n : 1) * (k + 1) * 6;
-        runBatch<TimeData>(c, frame, k, body, qs.count(), num_threads,
-                           [&](TimeData& t, py::ssize_t b0, py::ssize_t b1) {
-                             for (py::ssize_t b = b0; b < b1; ++b) {
-                               const auto sample = qs.sample(b, n);
-                               double* ob = o + per * b;
-                               if (!all_bodies) {
-                                 computeTwistDerivatives(c.chain(), t, sample);
-                                 Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic>>(
-                                     ob, 6, k + 1) = t.twists.leftCols(k + 1);
-                                 continue;
-                               }
-                               internal::jointScrewsKernel<double>(c.chain(), t.kinematics,
-                                                                   sample.row(0).transpose());
-                               internal::bodyPosesKernel<double>(c.chain(), t.kinematics);
-                               internal::withOrder<0>(k, [&](auto K) {
-                                 constexpr int kK = decltype(K)::value;
-                                 internal::timeRecursion<kK>(t, sample, n);
-                                 for (int r = 0; r < n; ++r) {
-                                   const SE3& F = t.kinematics.poses[std::size_t(r)];
-                                   internal::targetTwists<kK>(t, r, F, F.p);
-                                   Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic>>(
-                                       ob + r * (k + 1) * 6, 6, k + 1) = t.twists.leftCols(k + 1);
-                                 }
-                               });
-                             }
-                           });
+        const int active = body < 0 ? n : body + 1;
+        runBatch(c, TimeKey{frame, k, body}, qs.count(), num_threads, timeUnits(active, k),
+                 [&](TimeData& t, py::ssize_t b0, py::ssize_t b1) {
+                   for (py::ssize_t b = b0; b < b1; ++b) {
+                     double* ob = o + per * b;
+                     if (!all_bodies) {
+                       computeTwistDerivatives(c.chain(), t, qs.sample(b, n));
+                       Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic>>(ob, 6, k + 1) =
+                           t.twists.leftCols(k + 1);
+                       continue;
+                     }
+                     computeEveryBodyTwistDerivatives(
+                         c.chain(), t, qs.sample(b, n), [&](int r, const auto& twists) {
+                           Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic>>(
+                               ob + r * (k + 1) * 6, 6, k + 1) = twists;
+                         });
+                   }
+                 });
         requireFiniteResult(out, "twist_derivatives", {qs.array});
         return out;
       },
@@ -109,14 +105,15 @@ V^h(m) = V^s(m) + sum_j C(m, j) N(p^(j)) V^s(m-j).)doc");
         const int k = qs.rows - 2;
         py::array_t<double> out = emptyArray(withBatch(qs, {k + 2, 3}));
         double* o = out.mutable_data();
-        runBatch<TimeData>(c, Frame::Hybrid, k, body, qs.count(), num_threads,
-                           [&](TimeData& t, py::ssize_t b0, py::ssize_t b1) {
-                             for (py::ssize_t b = b0; b < b1; ++b) {
-                               computeTwistDerivatives(c.chain(), t, qs.sample(b, n), point);
-                               Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>>(
-                                   o + b * (k + 2) * 3, 3, k + 2) = t.points.leftCols(k + 2);
-                             }
-                           });
+        runBatch(c, TimeKey{Frame::Hybrid, k, body}, qs.count(), num_threads,
+                 timeUnits(body < 0 ? n : body + 1, k),
+                 [&](TimeData& t, py::ssize_t b0, py::ssize_t b1) {
+                   for (py::ssize_t b = b0; b < b1; ++b) {
+                     computeTwistDerivatives(c.chain(), t, qs.sample(b, n), point);
+                     Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>>(
+                         o + b * (k + 2) * 3, 3, k + 2) = t.points.leftCols(k + 2);
+                   }
+                 });
         requireFiniteResult(out, "point_derivatives", {qs.array});
         return out;
       },
@@ -155,17 +152,17 @@ differ from the linear parts of the spatial and body twist derivatives.)doc");
         const int k = qs.rows - 1;
         py::array_t<double> out = emptyArray(withBatch(qs, {k + 1, 6, n}));
         double* o = out.mutable_data();
-        runBatch<TimeData>(c, frame, k, body, qs.count(), num_threads,
-                           [&](TimeData& t, py::ssize_t b0, py::ssize_t b1) {
-                             for (py::ssize_t b = b0; b < b1; ++b) {
-                               computeJacobianTimeDerivatives(c.chain(), t, qs.sample(b, n));
-                               for (int j = 0; j <= k; ++j) {
-                                 Eigen::Map<RowMatrixX<double>>(o + (b * (k + 1) + j) * 6 * n, 6,
-                                                                n) =
-                                     t.jacobian_rates[std::size_t(j)];
-                               }
-                             }
-                           });
+        runBatch(c, TimeKey{frame, k, body}, qs.count(), num_threads,
+                 timeUnits(body < 0 ? n : body + 1, k),
+                 [&](TimeData& t, py::ssize_t b0, py::ssize_t b1) {
+                   for (py::ssize_t b = b0; b < b1; ++b) {
+                     computeJacobianTimeDerivatives(c.chain(), t, qs.sample(b, n));
+                     for (int j = 0; j <= k; ++j) {
+                       Eigen::Map<RowMatrixX<double>>(o + (b * (k + 1) + j) * 6 * n, 6, n) =
+                           t.jacobian_rates[std::size_t(j)];
+                     }
+                   }
+                 });
         requireFiniteResult(out, "jacobian_time_derivatives", {qs.array});
         return out;
       },

@@ -28,8 +28,11 @@ Conventions: screws (w, v), angular first; frames 'spatial' | 'body' | 'hybrid'.
   exposeKinematics(m);
   exposeDerivatives(m);
   exposeTime(m);
+  exposeMultisetDerivatives(m);
   exposeTaylor(m);
+  exposeDynamicModel(m);
   exposeDynamics(m);
+  exposeDynamicsDerivatives(m);
   exposeMechanisms(m);
   guardLifecycles(m);  // last: it goes through every class bound above
 }

@@ -22,6 +22,7 @@ X = np.array([0, 0, 1, 0.5, 0, 0], dtype=float)
 INERTIA = MODEL.inertias[0]
 SCREW_DERIVATIVES = sj.screw_derivatives(CHAIN, Q, 2)
 FK_DERIVATIVES = sj.fk_derivatives(CHAIN, Q, 2)
+MASS_DERIVATIVES = sj.mass_matrix_derivatives(MODEL, Q, 2, compact=True)
 
 
 def _valid():
@@ -177,6 +178,7 @@ def _valid_members():
         ),
         "ScrewDerivatives.dense": (SCREW_DERIVATIVES.dense, {"max_bytes": 1e6}),
         "FkDerivatives.dense": (FK_DERIVATIVES.dense, {"max_bytes": 1e6}),
+        "MassMatrixDerivatives.dense": (MASS_DERIVATIVES.dense, {"max_bytes": 1e6}),
     }
 
 

@@ -149,7 +149,8 @@ def test_mass_matrix_derivatives_high_orders(name, order):
 def test_mass_matrix_derivatives_compact_layout(mixed_case):
     case, model, _ = build("mixed_RPHRP")
     for order in (1, 2, 3):
-        values, index = sj.mass_matrix_derivatives(model, case.q, order, compact=True)
+        compact = sj.mass_matrix_derivatives(model, case.q, order, compact=True)
+        values, index = compact.values, compact.index
         dense = sj.mass_matrix_derivatives(model, case.q, order)
         np.testing.assert_array_equal(index, sj.fk_derivatives(case.chain, case.q, order).index)
         assert values.shape == (case.n, case.n, len(index))
@@ -390,7 +391,7 @@ def test_dense_mass_derivatives_respect_the_memory_limit(restore_memory_limit):
     with pytest.raises(ValueError, match="memory limit"):
         sj.mass_matrix_derivatives(model, case.q, 3)
     sj.set_memory_limit(restore_memory_limit)
-    values, _ = sj.mass_matrix_derivatives(model, case.q, 3, compact=True)
+    values = sj.mass_matrix_derivatives(model, case.q, 3, compact=True).values
     assert values.shape == (7, 7, 84)
 
 

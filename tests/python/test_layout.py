@@ -13,7 +13,6 @@ SOURCE_SUFFIXES = {".hpp", ".h", ".cpp", ".py", ".pyi"}
 # drops under the limit must leave it (test_known_long_files_are_still_long).
 KNOWN_LONG_FILES = {
     "python/benchmarks/bench_peers.py",
-    "python/bindings/expose_dynamics.cpp",
     "python/screwjet/_core.pyi",
     "tests/cpp/test_mechanisms.cpp",
     "tests/cpp/test_screw_derivatives.cpp",

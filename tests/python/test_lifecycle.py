@@ -41,7 +41,14 @@ def bare(name):
 
 
 def test_every_bound_class_is_covered():
-    assert BOUND == ["Chain", "DynamicModel", "FkDerivatives", "Inertia", "ScrewDerivatives"]
+    assert BOUND == [
+        "Chain",
+        "DynamicModel",
+        "FkDerivatives",
+        "Inertia",
+        "MassMatrixDerivatives",
+        "ScrewDerivatives",
+    ]
 
 
 DUNDERS = ("__repr__", "__len__", "__getstate__", "__reduce__")
@@ -152,6 +159,7 @@ def test_setstate_twice_is_refused(name):
         "DynamicModel": model,
         "ScrewDerivatives": lambda: sj.screw_derivatives(chain(), Q, 2),
         "FkDerivatives": lambda: sj.fk_derivatives(chain(), Q, 2),
+        "MassMatrixDerivatives": lambda: sj.mass_matrix_derivatives(model(), Q, 2, compact=True),
     }[name]
     o = make()
     other = bare(name)

@@ -95,6 +95,10 @@ def catalogue() -> dict[str, list]:
             sj.fk_derivatives(c, Q3, 2),
             sj.fk_derivatives(c, rng.normal(size=(3, 3)), 3, body=1),
         ],
+        "MassMatrixDerivatives": [
+            sj.mass_matrix_derivatives(model(), Q3, 2, compact=True),
+            sj.mass_matrix_derivatives(model(), rng.normal(size=(2, 3)), 1, compact=True),
+        ],
         "Loop": [loop, sj.models.bennett()],
         "LocalMobility": [mobility, sj.local_mobility(loop, np.zeros(loop.n))],
         "CompatibilityCondition": list(mobility.conditions),
@@ -220,7 +224,7 @@ def calls(obj) -> dict[str, object]:
             "tau": sj.inverse_dynamics(obj, q, v, a),
             "dM": sj.mass_matrix_derivatives(obj, q[0], 2),
         }
-    if isinstance(obj, (sj.ScrewDerivatives, sj.FkDerivatives)):
+    if isinstance(obj, (sj.ScrewDerivatives, sj.FkDerivatives, sj.MassMatrixDerivatives)):
         out = {p: getattr(obj, p) for p in ("values", "index", "order", "dof")}
         out |= {"len": len(obj), "dense": obj.dense()}
         if isinstance(obj, sj.ScrewDerivatives):
@@ -338,7 +342,14 @@ def test_spawned_process_computes_the_same_bits():
 # ---------------------------------------------------------------------------------------
 
 GARBAGE = [None, True, 2**70, -1, 0.5, "x", (), np.zeros(0), np.full((6, 3), np.nan), [[1]]]
-BOUND = ["Chain", "Inertia", "DynamicModel", "ScrewDerivatives", "FkDerivatives"]
+BOUND = [
+    "Chain",
+    "Inertia",
+    "DynamicModel",
+    "ScrewDerivatives",
+    "FkDerivatives",
+    "MassMatrixDerivatives",
+]
 
 
 def fresh(name):
