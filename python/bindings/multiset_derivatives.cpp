@@ -83,7 +83,7 @@ void bindResult(py::module_& m, const char* name, const char* doc, bool square) 
 
 }  // namespace
 
-py::object MultisetDerivatives::index() {
+py::array_t<std::int64_t> MultisetDerivatives::index() {
   if (index_cache.is_none()) {
     py::array_t<std::int64_t> out = emptyIndexArray({py::ssize_t(entries), py::ssize_t(order)});
     std::int64_t* o = out.mutable_data();
@@ -92,7 +92,7 @@ py::object MultisetDerivatives::index() {
     makeReadOnly(out);
     index_cache = out;
   }
-  return index_cache;
+  return py::reinterpret_borrow<py::array_t<std::int64_t>>(index_cache);
 }
 
 py::array_t<double> MultisetDerivatives::dense(const py::object& max_bytes) const {

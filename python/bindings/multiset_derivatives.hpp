@@ -25,7 +25,7 @@ struct MultisetDerivatives {
   py::object index_cache = py::none();
 
   /// The (m, v) int64 table of the multisets, built once, read-only.
-  py::object index();
+  py::array_t<std::int64_t> index();
   /// The dense (rows, cols, n, ..., n) tensor (or (B, ...)).
   py::array_t<double> dense(const py::object& max_bytes) const;
   CompactPattern pattern() const { return CompactPattern::multisets(active, dof, order); }

@@ -8,7 +8,7 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArgumentTypeError', 'CPP_VERSION', 'Chain', 'DynamicModel', 'FkDerivatives', 'Frame', 'Inertia', 'MAX_ORDER', 'ScrewDerivatives', 'ad_matrix', 'adjoint_matrix', 'body_poses', 'coriolis_matrix', 'derivative_index', 'entry_count', 'exp_screw', 'fk', 'fk_derivatives', 'fk_taylor', 'forward_dynamics', 'get_memory_limit', 'gravity_torques', 'hat', 'inverse_dynamics', 'inverse_dynamics_derivatives', 'inverse_dynamics_time_derivatives', 'inverse_kinematics_derivatives', 'jacobian', 'jacobian_derivative', 'jacobian_time_derivatives', 'lie_bracket', 'mass_matrix', 'mass_matrix_derivatives', 'point_derivatives', 'screw_derivatives', 'screw_taylor', 'se3_inverse', 'sea_motor_trajectory', 'set_memory_limit', 'skew', 'twist_derivatives', 'vee']
+__all__: list[str] = ['ArgumentTypeError', 'CPP_VERSION', 'Chain', 'DynamicModel', 'FkDerivatives', 'Frame', 'Inertia', 'MAX_ORDER', 'MassMatrixDerivatives', 'ScrewDerivatives', 'ad_matrix', 'adjoint_matrix', 'body_poses', 'coriolis_matrix', 'derivative_index', 'entry_count', 'exp_screw', 'fk', 'fk_derivatives', 'fk_taylor', 'forward_dynamics', 'get_memory_limit', 'gravity_torques', 'hat', 'inverse_dynamics', 'inverse_dynamics_derivatives', 'inverse_dynamics_time_derivatives', 'inverse_kinematics_derivatives', 'jacobian', 'jacobian_derivative', 'jacobian_time_derivatives', 'lie_bracket', 'mass_matrix', 'mass_matrix_derivatives', 'point_derivatives', 'screw_derivatives', 'screw_taylor', 'se3_inverse', 'sea_motor_trajectory', 'set_memory_limit', 'skew', 'twist_derivatives', 'vee']
 class ArgumentTypeError(TypeError, ValueError):
     """
     An argument of the wrong type. A TypeError, and a ValueError too for callers that catch the ValueError earlier versions raised.
@@ -222,24 +222,76 @@ class FkDerivatives:
     ----------
     values : (4, 4, m) array, or (B, 4, 4, m)
         [:, :, c] = d^v f / dq_b1 ... dq_bv for the row c = (b_1, ..., b_v) of `index`
-        (last row zero). MATH.md §5: hat(S_b1) hat(S_b2) ... hat(S_bv) f for sorted b.
+        (last row zero). MATH.md §5: hat(S_b1) hat(S_b2) ... hat(S_bv) f for sorted b. Read-only.
     index : (m, v) int64 array
-        Sorted multisets of joints (0-based), colex order; m = C(n + v - 1, v).
+        Sorted multisets of joints (0-based), colex order; m = C(r + v - 1, v) for the r joints
+        that move the target. Read-only.
+    order, dof
     dense() : the (4, 4, n, ..., n) tensor.
     """
     def __getstate__(self) -> tuple:
         ...
     def __len__(self) -> int:
-        ...
+        """
+        Number m of distinct entries.
+        """
     def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
         """
         Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
         """
+    def __repr__(self) -> str:
+        ...
     def __setstate__(self, arg0: typing.Any) -> None:
         ...
     def dense(self, max_bytes: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
         """
-        The dense (4, 4, n, ..., n) tensor (or (B, 4, 4, ...)), symmetric in the joint axes.
+        The dense tensor (or (B, ...)), symmetric in the joint axes; its size is checked against max_bytes (default: the memory limit) first. Returns a new array.
+        """
+    @property
+    def dof(self) -> int:
+        ...
+    @property
+    def index(self) -> numpy.typing.NDArray[numpy.int64]:
+        ...
+    @property
+    def order(self) -> int:
+        ...
+    @property
+    def values(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class MassMatrixDerivatives:
+    """
+    Distinct order-v partial derivatives of the mass matrix M(q).
+    
+    Attributes
+    ----------
+    values : (n, n, m) array, or (B, n, n, m)
+        [:, :, c] = d^v M / dq_b1 ... dq_bv for the row c = (b_1, ..., b_v) of `index`.
+        Read-only.
+    index : (m, v) int64 array
+        Sorted multisets of joints (0-based), colex order (as FkDerivatives.index);
+        m = C(n + v - 1, v). Read-only.
+    order, dof
+    dense() : the (n, n, n, ..., n) tensor D[i, j, a_1, ..., a_v] = d^v M_ij / dq_a1 ... dq_av,
+        what mass_matrix_derivatives(..., compact=False) returns.
+    """
+    def __getstate__(self) -> tuple:
+        ...
+    def __len__(self) -> int:
+        """
+        Number m of distinct entries.
+        """
+    def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
+        """
+        Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    def dense(self, max_bytes: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The dense tensor (or (B, ...)), symmetric in the joint axes; its size is checked against max_bytes (default: the memory limit) first. Returns a new array.
         """
     @property
     def dof(self) -> int:
@@ -687,15 +739,17 @@ def mass_matrix_derivatives(model: typing.Any, q: typing.Any, order: typing.Any 
     order : int
         v in 1..screwjet.MAX_ORDER.
     compact : bool
-        False (default): the dense tensor. True: one (n, n) matrix per distinct multiset.
+        False (default): the dense tensor. True: a MassMatrixDerivatives, one (n, n) matrix per
+        distinct multiset.
     
     Returns
     -------
     dense: (n, n, n, ..., n) array (v trailing joint axes; or (B, ...)) with
     D[i, j, a_1, ..., a_v] = d^v M_ij / dq_a1 ... dq_av, symmetric in (i, j) and in the a's.
-    compact: a tuple (values, index): values (n, n, m) (or (B, n, n, m)), m = C(n + v - 1, v),
-    values[:, :, c] = d^v M / dq_b for the sorted multiset b = index[c]; index (m, v) int64,
-    the multisets in colex order (the order of fk_derivatives' index).
+    compact: MassMatrixDerivatives with read-only .values (n, n, m) (or (B, n, n, m)),
+    m = C(n + v - 1, v), and .index (m, v) int64: values[:, :, c] = d^v M / dq_b1 ... dq_bv for
+    the sorted multiset b = index[c], colex order (as FkDerivatives.index); .dense() is the dense
+    tensor.
     
     Notes
     -----
