@@ -36,7 +36,7 @@ TEST(Dispatch, WithOrderRejectsOrdersOutOfRange) {
   auto f = [](auto c) { return int(decltype(c)::value); };
   EXPECT_INVALID_ARGUMENT(si::withOrder(0, f), "order: expected an int in 1..");
   EXPECT_INVALID_ARGUMENT(si::withOrder(-3, f), "got -3");
-  EXPECT_INVALID_ARGUMENT(si::withOrder(kMaxOrder + 1, f), "SCREWJET_MAX_ORDER");
+  EXPECT_INVALID_ARGUMENT(si::withOrder(kMaxOrder + 1, f), "(screwjet.MAX_ORDER), got ");
 }
 
 template <int... V>
