@@ -32,8 +32,11 @@ Conventions: screws (w, v), angular first; frames 'spatial' | 'body' | 'hybrid'.
   exposeKinematics(m);
   exposeDerivatives(m);
   exposeTime(m);
+  exposeMultisetDerivatives(m);
   exposeTaylor(m);
+  exposeDynamicModel(m);
   exposeDynamics(m);
+  exposeDynamicsDerivatives(m);
   exposeMotionSpaces(m);
   exposeSingularity(m);
   exposeLoop(m);

@@ -25,6 +25,7 @@ FK_DERIVATIVES = sj.fk_derivatives(CHAIN, Q, 2)
 WATT = sj.mechanism_models.watt_six_bar()
 MECHANISM = WATT.mechanism
 Q7 = np.zeros(7)
+MASS_DERIVATIVES = sj.mass_matrix_derivatives(MODEL, Q, 2, compact=True)
 
 
 def _valid():
@@ -228,6 +229,7 @@ def _valid_members():
         "Mechanism.path_to": (MECHANISM.path_to, {"body": 5}),
         "ScrewDerivatives.dense": (SCREW_DERIVATIVES.dense, {"max_bytes": 1e6}),
         "FkDerivatives.dense": (FK_DERIVATIVES.dense, {"max_bytes": 1e6}),
+        "MassMatrixDerivatives.dense": (MASS_DERIVATIVES.dense, {"max_bytes": 1e6}),
     }
 
 

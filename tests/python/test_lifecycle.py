@@ -51,6 +51,7 @@ def test_every_bound_class_is_covered():
         "LieClosure",
         "LocalMobility",
         "Loop",
+        "MassMatrixDerivatives",
         "Mechanism",
         "MechanismSingularities",
         "MotionSpace",
@@ -188,21 +189,21 @@ def test_setstate_twice_is_refused(name):
         "DynamicModel": model,
         "ScrewDerivatives": lambda: sj.screw_derivatives(chain(), Q, 2),
         "FkDerivatives": lambda: sj.fk_derivatives(chain(), Q, 2),
-        "Loop": sj.models.bennett,
-        "LocalMobility": lambda: sj.local_mobility(sj.models.bennett(), np.zeros(4)),
-        "CompatibilityCondition": lambda: sj.local_mobility(
-            sj.models.bennett(), np.zeros(4)
-        ).conditions[0],
-        "LieClosure": lambda: sj.lie_closure(Y),
-        "MotionSpace": lambda: sj.motion_space(chain(), Q, 2),
-        "SingularityEscape": lambda: sj.singularity_escape(chain(), Q),
-        "Mechanism": lambda: sj.mechanism_models.watt_six_bar().mechanism,
-        "ClosureDerivatives": lambda: sj.closure_derivatives(
-            sj.mechanism_models.watt_six_bar().mechanism, np.zeros(7), [1], [[1.0]]
-        ),
-        "MechanismSingularities": lambda: sj.classify_singularities(
-            sj.mechanism_models.watt_six_bar().mechanism, np.zeros(7), [1], 5
-        ),
+        ")",
+        ").conditions[0]",
+        "ClosureDerivatives": lambda: sj.closure_derivatives(",
+        "CompatibilityCondition": lambda: sj.local_mobility(",
+        "LieClosure": lambda: sj.lie_closure(Y)",
+        "LocalMobility": lambda: sj.local_mobility(sj.models.bennett(), np.zeros(4))",
+        "Loop": sj.models.bennett",
+        "MassMatrixDerivatives": lambda: sj.mass_matrix_derivatives(model(), Q, 2, compact=True)",
+        "Mechanism": lambda: sj.mechanism_models.watt_six_bar().mechanism",
+        "MechanismSingularities": lambda: sj.classify_singularities(",
+        "MotionSpace": lambda: sj.motion_space(chain(), Q, 2)",
+        "SingularityEscape": lambda: sj.singularity_escape(chain(), Q)",
+        "sj.mechanism_models.watt_six_bar().mechanism, np.zeros(7), [1], 5",
+        "sj.mechanism_models.watt_six_bar().mechanism, np.zeros(7), [1], [[1.0]]",
+        "sj.models.bennett(), np.zeros(4)",
     }[name]
     o = make()
     other = bare(name)
