@@ -85,9 +85,10 @@ TEST(Dynamics, MassMatrixIsSymmetricPositiveDefiniteAndMatchesTheJacobianSum) {
     EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-14 * scaleOf(M));
     const Eigen::SelfAdjointEigenSolver<MatrixXd> eig(M);
     EXPECT_GT(eig.eigenvalues().minCoeff(), 0.0);
+    const Chain chain = makeChain(randomChainSpec(c.n, c.seed, c.mix));
     MatrixXd sum = MatrixXd::Zero(c.n, c.n);  // MATH.md §7.5, body Jacobians
     for (int r = 0; r < c.n; ++r) {
-      const MatrixXd J = jointScrews(model.chain(), q, Frame::Body, r);
+      const MatrixXd J = jointScrews(chain, q, Frame::Body, r);
       sum += J.transpose() * model.inertia(r).matrix() * J;
     }
     EXPECT_LT((M - sum).cwiseAbs().maxCoeff(), 1e-12 * scaleOf(M));
@@ -148,7 +149,7 @@ TEST(Dynamics, InverseDynamicsDerivativesMatchFiniteDifferences) {
     const VectorXd q = randomConfiguration(c.n, c.seed + 7);
     const VectorXd qd = randomConfiguration(c.n, c.seed + 8);
     const VectorXd qdd = randomConfiguration(c.n, c.seed + 9);
-    DynamicsData d(model.chain());
+    DynamicsData d(model);
     computeInverseDynamicsDerivatives(model, d, q, qd, qdd);
     for (int k = 0; k < c.n; ++k) {
       const MatrixXd fq = centralDifference([&](const VectorXd& x) { return inverseDynamics(model, x, qd, qdd); }, q, k);
@@ -186,7 +187,7 @@ TEST(Dynamics, TimeDerivativesMatchTheChainRuleAndFiniteDifferences) {
                 .maxCoeff(),
             1e-12 * scaleOf(tau));
   // closed form of order 1: tau' = dtau/dq q' + dtau/dq' q'' + M q'''
-  DynamicsData d(model.chain());
+  DynamicsData d(model);
   const VectorXd q = qs.row(0).transpose(), qd = qs.row(1).transpose(), qdd = qs.row(2).transpose();
   computeInverseDynamicsDerivatives(model, d, q, qd, qdd);
   const VectorXd first = d.dtau_dq * qd + d.dtau_dv * qdd + massMatrix(model, q) * VectorXd(qs.row(3).transpose());
@@ -216,7 +217,7 @@ TEST(Dynamics, SeaFlatnessRelations) {
   RowMatrixX<double> qs(5, n);
   for (int l = 0; l < 5; ++l) qs.row(l) = randomConfiguration(n, 60 + unsigned(l), 1.0).transpose();
   const VectorXd K = VectorXd::Constant(n, 500.0), B = VectorXd::Constant(n, 0.2);
-  DynamicsData d(model.chain(), 2);
+  DynamicsData d(model, 2);
   computeSeaMotorTrajectory(model, d, qs, K, B);
   const RowMatrixX<double> tau = inverseDynamicsTimeDerivatives(model, qs);
   for (int i = 0; i < n; ++i) {
@@ -227,7 +228,7 @@ TEST(Dynamics, SeaFlatnessRelations) {
 
 TEST(Dynamics, InvalidInertiasAndModelsThrow) {
   const Eigen::Matrix3d I = Eigen::Vector3d(1, 2, 2.5).asDiagonal();
-  EXPECT_THROW(Inertia(0.0, Eigen::Vector3d::Zero(), I), std::invalid_argument);
+  EXPECT_THROW(Inertia(0.0, Eigen::Vector3d::Zero(), I), std::invalid_argument);  // 0 needs I = 0
   EXPECT_THROW(Inertia(-1.0, Eigen::Vector3d::Zero(), I), std::invalid_argument);
   Eigen::Matrix3d asym = I;
   asym(0, 1) = 0.5;
@@ -249,8 +250,8 @@ TEST(Dynamics, ComputeFunctionsDoNotAllocate) {
   RowMatrixX<double> qs(7, n);
   for (int l = 0; l < 7; ++l) qs.row(l) = randomConfiguration(n, 80 + unsigned(l), 1.0).transpose();
   const VectorXd K = VectorXd::Constant(n, 300.0), B = VectorXd::Constant(n, 0.1);
-  DynamicsData d(model.chain(), 4);
-  DynamicsData dd(model.chain(), 0, 3);
+  DynamicsData d(model, 4);
+  DynamicsData dd(model, 0, 3);
   dynamics_nomalloc::failures = 0;
   Eigen::internal::set_is_malloc_allowed(false);
   computeMassMatrix(model, d, q);

@@ -1,17 +1,19 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Motion equations of a serial chain (MATH.md §7.5): mass matrix, Coriolis matrix (Lie-group
-// and Christoffel forms), gravity, recursive Newton-Euler inverse dynamics, forward dynamics,
-// the partial derivatives of M of any order (from the screw derivatives, MATH.md §4), the
-// derivatives of the inverse dynamics in q and q', its time derivatives of any order along a
-// joint motion (Leibniz over the Newton-Euler recursion, MATH.md §6) and the motor
-// trajectory of series elastic actuators. Each part is a header of its own (included below);
-// this one adds the allocating conveniences.
+// Motion equations of a kinematic tree, the serial chain included (MATH.md §7.5, §9): mass
+// matrix, Coriolis matrix (Lie-group and Christoffel forms), gravity, recursive Newton-Euler
+// inverse dynamics, forward dynamics, the partial derivatives of M of any order (from the screw
+// derivatives, MATH.md §4), the derivatives of the inverse dynamics in q and q', its time
+// derivatives of any order along a joint motion (Leibniz over the Newton-Euler recursion, MATH.md
+// §6) and the motor trajectory of series elastic actuators. Each part is a header of its own
+// (included below); this one adds the allocating conveniences.
 //
-// Everything runs in the spatial (base) frame, where the backward pass needs no transforms:
-//   S_r joint screws, V_r = V_{r-1} + S_r q'_r spatial twist of body r,
-//   S'_r = [V_r, S_r], A_r = A_{r-1} + S_r q''_r + S'_r q'_r with A_{-1} = (0, -g),
+// Everything runs in the spatial (base) frame, where the backward pass needs no transforms;
+// p = parent(r) (r - 1 on a chain), sub(i) body i and every body it carries:
+//   S_r joint screws, V_r = V_p + S_r q'_r spatial twist of body r,
+//   S'_r = [V_r, S_r], A_r = A_p + S_r q''_r + S'_r q'_r with A_{-1} = (0, -g),
 //   M^s_r = Ad(C_r)^-T M_r Ad(C_r)^-1 (InertiaTpl::spatialMatrix), h_r = M^s_r V_r,
-//   F_r = M^s_r A_r + V_r x* h_r (x*: the force bracket, -ad(V)^T), tau_i = S_i . sum_{r>=i} F_r.
+//   F_r = M^s_r A_r + V_r x* h_r (x*: the force bracket, -ad(V)^T),
+//   tau_i = S_i . sum_{r in sub(i)} F_r.
 // The body-frame formulas of MATH.md §7.5 become these under J_r = Ad(C_r^-1) S (columns
 // i <= r), J_r' = Ad(C_r^-1) (S' - ad(V_r) S) and ad(V^b_r) = Ad(C_r)^-1 ad(V_r) Ad(C_r).
 #pragma once
@@ -32,7 +34,7 @@ namespace screwjet {
 template <typename S, typename D1>
 Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> massMatrix(const DynamicModelTpl<S>& model,
                                                             const Eigen::MatrixBase<D1>& q) {
-  DynamicsDataTpl<S> d(model.chain());
+  DynamicsDataTpl<S> d(model.tree());
   computeMassMatrix(model, d, q);
   return d.mass;
 }
@@ -42,7 +44,7 @@ template <typename S, typename D1, typename D2>
 Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> coriolisMatrix(
     const DynamicModelTpl<S>& model, const Eigen::MatrixBase<D1>& q,
     const Eigen::MatrixBase<D2>& qd, CoriolisForm form = CoriolisForm::Lie) {
-  DynamicsDataTpl<S> d(model.chain());
+  DynamicsDataTpl<S> d(model.tree());
   computeCoriolisMatrix(model, d, q, qd, form);
   return d.coriolis;
 }
@@ -50,7 +52,7 @@ Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> coriolisMatrix(
 /// \brief g(q). \note allocates a workspace.
 template <typename S, typename D1>
 VectorX<S> gravityTorques(const DynamicModelTpl<S>& model, const Eigen::MatrixBase<D1>& q) {
-  DynamicsDataTpl<S> d(model.chain());
+  DynamicsDataTpl<S> d(model.tree());
   computeGravityTorques(model, d, q);
   return d.gravity_torques;
 }
@@ -59,7 +61,7 @@ VectorX<S> gravityTorques(const DynamicModelTpl<S>& model, const Eigen::MatrixBa
 template <typename S, typename D1, typename D2, typename D3>
 VectorX<S> inverseDynamics(const DynamicModelTpl<S>& model, const Eigen::MatrixBase<D1>& q,
                            const Eigen::MatrixBase<D2>& qd, const Eigen::MatrixBase<D3>& qdd) {
-  DynamicsDataTpl<S> d(model.chain());
+  DynamicsDataTpl<S> d(model.tree());
   computeInverseDynamics(model, d, q, qd, qdd);
   return d.tau;
 }
@@ -68,7 +70,7 @@ VectorX<S> inverseDynamics(const DynamicModelTpl<S>& model, const Eigen::MatrixB
 template <typename S, typename D1, typename D2, typename D3>
 VectorX<S> forwardDynamics(const DynamicModelTpl<S>& model, const Eigen::MatrixBase<D1>& q,
                            const Eigen::MatrixBase<D2>& qd, const Eigen::MatrixBase<D3>& tau) {
-  DynamicsDataTpl<S> d(model.chain());
+  DynamicsDataTpl<S> d(model.tree());
   computeForwardDynamics(model, d, q, qd, tau);
   return d.qdd;
 }
@@ -81,7 +83,7 @@ Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> massMatrixDerivatives(
   if (order < 1 || order > kMaxOrder) {
     internal::fail("order must be an integer in 1..", kMaxOrder, "; got ", order);
   }
-  DynamicsDataTpl<S> d(model.chain(), 0, order);
+  DynamicsDataTpl<S> d(model.tree(), 0, order);
   computeMassMatrixDerivatives(model, d, q, order);
   return d.mass_derivatives[std::size_t(order)];
 }
@@ -91,7 +93,7 @@ Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> massMatrixDerivatives(
 template <typename S>
 RowMatrixX<S> inverseDynamicsTimeDerivatives(const DynamicModelTpl<S>& model,
                                              const Eigen::Ref<const RowMatrixX<typename DynamicModelTpl<S>::Scalar>>& qs) {
-  DynamicsDataTpl<S> d(model.chain(), std::max<int>(0, int(qs.rows()) - 3));
+  DynamicsDataTpl<S> d(model.tree(), std::max<int>(0, int(qs.rows()) - 3));
   computeInverseDynamicsTimeDerivatives(model, d, qs);
   return d.tau_rates.topRows(qs.rows() - 2);
 }

@@ -20,10 +20,12 @@ namespace screwjet {
 /// \brief Partial derivatives of the inverse dynamics, d tau / dq into d.dtau_dq and
 /// d tau / dq' into d.dtau_dv (and tau into d.tau), analytically in O(n^2).
 ///
-/// Joint k turns everything beyond it by S_k: dS_i/dq_k = [S_k, S_i] (k < i, MATH.md §4),
-/// dV_r/dq_k = [S_k, V_r - V_k], dA_r/dq_k = [S_k, A_r - A_k] + [S'_k, V_r - V_k],
-/// dM^s_r/dq_k = -(ad(S_k)^T M^s_r + M^s_r ad(S_k)) for r >= k. Summing the wrench rates over
-/// r >= m = max(i, k):
+/// Joint k turns everything it carries (its subtree sub(k)) by S_k: dS_i/dq_k = [S_k, S_i]
+/// (k in support(i), k < i, MATH.md §4), dV_r/dq_k = [S_k, V_r - V_k],
+/// dA_r/dq_k = [S_k, A_r - A_k] + [S'_k, V_r - V_k], dM^s_r/dq_k = -(ad(S_k)^T M^s_r +
+/// M^s_r ad(S_k)) for r in sub(k). Only joints on one path interact (the entry is zero for
+/// joints on different branches); with m the farther of i and k from the root, summing the
+/// wrench rates over sub(m):
 ///   d tau_i/dq_k  = [S_k, S_i] . Fc_i (k < i) + S_i . (S_k x* Fc_m + Ic_m u_k + S'_k x* Hc_m -
 ///   Bc_m S'_k),
 ///                   u_k = -[S_k, A_k] - [S'_k, V_k];
@@ -43,7 +45,12 @@ void computeInverseDynamicsDerivatives(const DynamicModelTpl<S>& model,
   internal::posesAndInertias<S>(model, d, q);
   internal::newtonEulerKernel<S>(model, d, qd, qdd, true, true);
   internal::torquesFromWrenches(n, d, d.tau);
-  const Matrix6X<S>& Sx = d.time.kinematics.spatial_screws;
+  const Matrix6X<S>& Sx = d.kinematics.spatial_screws;
+  const std::vector<int>& parents = model.tree().parents();
+  if (!model.isSerial()) {
+    d.dtau_dq.setZero();
+    d.dtau_dv.setZero();
+  }
   for (int i = 0; i < n; ++i) {  // a_i = Ic_i S_i, b_i = Bc_i^T S_i (for m = i > k)
     d.scratch.col(i) = d.composite[std::size_t(i)] * Sx.col(i);
     d.scratch2.col(i) = d.gyroscopic[std::size_t(i)].transpose() * Sx.col(i);
@@ -53,21 +60,27 @@ void computeInverseDynamicsDerivatives(const DynamicModelTpl<S>& model,
     const auto Sk = Sx.col(k);
     const auto Sdk = d.screw_rates.col(k);
     const Vector6<S> u = -lieBracket(Sk, d.accelerations.col(k)) - lieBracket(Sdk, d.twists.col(k));
-    // i <= k: m = k, one wrench rate for the whole column
+    d.scratch3.col(k) = u;
+    // i in support(k): m = k, one wrench rate for the whole column
     const Vector6<S> dF =
         internal::forceBracket<S>(Sk, d.composite_wrenches.col(k)) + d.composite[kk] * u
         + internal::forceBracket<S>(Sdk, d.composite_momenta.col(k)) - d.gyroscopic[kk] * Sdk;
     const Vector6<S> dFv = S(2) * (d.composite[kk] * Sdk) - d.gyroscopic[kk] * Sk
                            + internal::forceBracket<S>(Sk, d.composite_momenta.col(k));
-    for (int i = 0; i <= k; ++i) {
+    for (int i = k; i >= 0; i = parents[std::size_t(i)]) {
       d.dtau_dq(i, k) = Sx.col(i).dot(dF);
       d.dtau_dv(i, k) = Sx.col(i).dot(dFv);
     }
-    // i > k: m = i; S_i . (S_k x* Fc_i) = -[S_k, S_i] . Fc_i cancels the dS_i/dq_k term
-    for (int i = k + 1; i < n; ++i) {
-      const auto Hc = d.composite_momenta.col(i);
-      d.dtau_dq(i, k) =
-          d.scratch.col(i).dot(u) - lieBracket(Sdk, Sx.col(i)).dot(Hc) - d.scratch2.col(i).dot(Sdk);
+  }
+  // k in support(i), k < i: m = i; S_i . (S_k x* Fc_i) = -[S_k, S_i] . Fc_i cancels the
+  // dS_i/dq_k term
+  for (int i = 1; i < n; ++i) {
+    const auto Hc = d.composite_momenta.col(i);
+    for (int k = parents[std::size_t(i)]; k >= 0; k = parents[std::size_t(k)]) {
+      const auto Sk = Sx.col(k);
+      const auto Sdk = d.screw_rates.col(k);
+      d.dtau_dq(i, k) = d.scratch.col(i).dot(d.scratch3.col(k)) - lieBracket(Sdk, Sx.col(i)).dot(Hc)
+                        - d.scratch2.col(i).dot(Sdk);
       d.dtau_dv(i, k) = S(2) * d.scratch.col(i).dot(Sdk) - d.scratch2.col(i).dot(Sk)
                         - lieBracket(Sk, Sx.col(i)).dot(Hc);
     }
@@ -79,8 +92,10 @@ void computeInverseDynamicsDerivatives(const DynamicModelTpl<S>& model,
 /// in colex order), from the body-frame screw derivatives of every body (MATH.md §4, §7.5):
 ///   d_a M_ij = sum_r sum_{g subset of a} mult(g) (d_g J_{r,i})^T M_r (d_{a-g} J_{r,j}),
 /// the Leibniz rule over M = sum_r J_r^T M_r J_r, where d_g J_{r,i} = [[[J_{r,i}, J_{r,g_1}], ...]
-/// is nonzero only for i < g_1 <= ... <= r and mult(g) is the product of the binomials of the
-/// multiplicities chosen. d_a M_ij = 0 unless min(a) > min(i, j).
+/// is nonzero only for i < g_1 <= ... <= r along the support of r and mult(g) is the product of
+/// the binomials of the multiplicities chosen. Each body's terms are its path chain's
+/// (TreeTpl::path), placed in the tree's joint numbering. d_a M_ij = 0 unless min(a) >
+/// min(i, j) and i, j and a all lie on one path.
 /// \tparam Order  1..d.derivative_order. \note no heap allocation.
 template <int Order, typename S, typename D1>
 void computeMassMatrixDerivatives(const DynamicModelTpl<S>& model,
@@ -97,10 +112,13 @@ void computeMassMatrixDerivatives(const DynamicModelTpl<S>& model,
   }
   auto& out = d.mass_derivatives[std::size_t(v)];
   out.setZero();
-  std::array<int, kMaxOrder> a{}, u{}, count{}, chosen{}, g{}, rest{};
+  std::array<int, kMaxOrder> a{}, u{}, count{}, chosen{}, g{}, rest{}, tree_a{};
   for (int r = 0; r < n; ++r) {
     DataTpl<S>& body = d.bodies[std::size_t(r)];
-    computeScrewDerivatives<v>(model.chain(), body, q);
+    const std::vector<int>& support = model.tree().support(r);  // path joint t is support[t]
+    const int m = int(support.size());
+    for (int t = 0; t < m; ++t) d.path_q(t) = q(support[std::size_t(t)]);
+    computeScrewDerivatives<v>(d.paths[std::size_t(r)], body, d.path_q.head(m));
     const Matrix6<S> Mr = model.inertia(r).matrix();
     for (int w = 0; w <= v; ++w) {
       const Block6<S>& D = body.derivatives[std::size_t(w)];
@@ -112,9 +130,10 @@ void computeMassMatrixDerivatives(const DynamicModelTpl<S>& model,
       return off[std::size_t(w)][std::size_t(i)]
              + (w == 0 ? 0 : internal::colexRank(b, w, i + 1, C));
     };
-    a.fill(0);
-    std::int64_t cg = 0;  // colex over [0, r] is a prefix of colex over [0, n - 1]
+    a.fill(0);  // a multiset of path joints; its column is the colex rank of its tree joints
     do {
+      for (int t = 0; t < v; ++t) tree_a[std::size_t(t)] = support[std::size_t(a[std::size_t(t)])];
+      const std::int64_t cg = internal::colexRank(tree_a.data(), v, 0, d.binomials);
       int K = 0;
       for (int t = 0; t < v; ++t) {
         if (K > 0 && u[std::size_t(K) - 1] == a[std::size_t(t)]) {
@@ -127,7 +146,7 @@ void computeMassMatrixDerivatives(const DynamicModelTpl<S>& model,
       }
       const int lowest = a[0];
       for (int i = 0; i < lowest; ++i) {  // every index of a must exceed i
-        for (int j = i; j <= r; ++j) {
+        for (int j = i; j < m; ++j) {
           // values <= j go to g (d_{a-g} J_j needs indices > j); values > j split freely
           for (int t = 0; t < K; ++t)
             chosen[std::size_t(t)] = u[std::size_t(t)] <= j ? count[std::size_t(t)] : 0;
@@ -156,11 +175,10 @@ void computeMassMatrixDerivatives(const DynamicModelTpl<S>& model,
             }
             if (t == K) break;
           }
-          out(i * n + j, cg) += sum;
+          out(support[std::size_t(i)] * n + support[std::size_t(j)], cg) += sum;
         }
       }
-      ++cg;
-    } while (internal::nextColex(a.data(), v, 0, r));
+    } while (internal::nextColex(a.data(), v, 0, m - 1));
   }
   for (Eigen::Index c = 0; c < out.cols(); ++c) {
     for (int i = 0; i < n; ++i)

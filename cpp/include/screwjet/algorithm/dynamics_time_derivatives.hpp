@@ -19,7 +19,7 @@ namespace internal {
 // tau^(0..k) along the motion qs (rows q .. q^(k+2)), K = k + 1 orders of twists:
 //   M^(j+1) = -sum_l C(j, l) (ad(V^(l))^T M^(j-l) + M^(j-l) ad(V^(l)))  (d/dt M^s = -(ad^T M + M
 //   ad)), h^(p) = sum_j C(p, j) M^(j) V^(p-j),   F^(l) = h^(l+1) + M^(l) (0, -g)   (F = h' + M^s
-//   (0, -g)), tau_i^(l) = sum_j C(l, j) S_i^(j) . Fc_i^(l-j).
+//   (0, -g)), tau_i^(l) = sum_j C(l, j) S_i^(j) . Fc_i^(l-j), Fc_i summed over i's subtree.
 template <int K, typename S>
 void inverseDynamicsSeries(
     const DynamicModelTpl<S>& model,
@@ -28,13 +28,15 @@ void inverseDynamicsSeries(
   constexpr Pascal<K> C;
   constexpr int k = K - 1;
   const int n = model.dof();
-  timeRecursion<K>(d.time, qs, n);
+  const std::vector<int>& parents = model.tree().parents();
+  twistSeriesLoop<K, S>([&](int i) { return parents[std::size_t(i)]; }, d.kinematics.spatial_screws,
+                        d.screw_series, d.twist_series, qs, n);
   const Vector6<S> ag = model.baseAcceleration();
   for (int r = 0; r < n; ++r) {
     auto& M = d.inertia_rates;
     M[0] = d.spatial_inertias[std::size_t(r)];
     for (int l = 0; l < K; ++l)
-      d.ad_rates[std::size_t(l)] = adMatrix(d.time.body_twists[std::size_t(l)].col(r));
+      d.ad_rates[std::size_t(l)] = adMatrix(d.twist_series[std::size_t(l)].col(r));
     for (int j = 0; j < K; ++j) {
       Matrix6<S> next = Matrix6<S>::Zero();
       for (int l = 0; l <= j; ++l) {
@@ -48,8 +50,7 @@ void inverseDynamicsSeries(
     for (int p = 0; p <= K; ++p) {
       Vector6<S> h = Vector6<S>::Zero();
       for (int j = 0; j <= p; ++j)
-        h.noalias() +=
-            S(C(p, j)) * (M[std::size_t(j)] * d.time.body_twists[std::size_t(p - j)].col(r));
+        h.noalias() += S(C(p, j)) * (M[std::size_t(j)] * d.twist_series[std::size_t(p - j)].col(r));
       d.momentum_rates.col(p) = h;
     }
     for (int l = 0; l <= k; ++l) {
@@ -58,15 +59,17 @@ void inverseDynamicsSeries(
   }
   for (int l = 0; l <= k; ++l) {
     Matrix6X<S>& F = d.wrench_rates[std::size_t(l)];
-    for (int r = n - 2; r >= 0; --r) F.col(r) += F.col(r + 1);
+    for (int r = n - 1; r > 0; --r) {  // subtree sums, children into parents
+      const int p = parents[std::size_t(r)];
+      if (p >= 0) F.col(p) += F.col(r);
+    }
   }
   for (int l = 0; l <= k; ++l) {
     for (int i = 0; i < n; ++i) {
       S t = S(0);
       for (int j = 0; j <= l; ++j) {
         t += S(C(l, j))
-             * d.time.screw_rates[std::size_t(j)].col(i).dot(
-                 d.wrench_rates[std::size_t(l - j)].col(i));
+             * d.screw_series[std::size_t(j)].col(i).dot(d.wrench_rates[std::size_t(l - j)].col(i));
       }
       d.tau_rates(l, i) = t;
     }

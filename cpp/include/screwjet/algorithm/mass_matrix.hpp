@@ -2,6 +2,8 @@
 // The mass matrix M(q) and the Coriolis matrix C(q, q') from composite rigid bodies.
 #pragma once
 
+#include <vector>
+
 #include "screwjet/algorithm/newton_euler.hpp"
 #include "screwjet/model/dynamic_model.hpp"
 #include "screwjet/model/dynamics_data.hpp"
@@ -19,8 +21,10 @@ namespace screwjet {
 enum class CoriolisForm { Lie, Christoffel };
 
 /// \brief Joint-space mass matrix M(q) = sum_r J_r^T M_r J_r (MATH.md §7.5) into d.mass, by
-/// composite rigid bodies: M_ij = S_i^T Ic_j S_j for i <= j, Ic_j = sum_{r >= j} M^s_r
-/// (the body-frame sum, with J_{r,i} = Ad(C_r^-1) S_i). Symmetric positive definite.
+/// composite rigid bodies on the tree: M_ij = S_i^T Ic_j S_j for i in support(j),
+/// Ic_j = sum_{r in sub(j)} M^s_r (the body-frame sum, with J_{r,i} = Ad(C_r^-1) S_i for i in
+/// support(r)), and M_ij = 0 for joints on different branches. Symmetric positive
+/// semi-definite (definite unless some joint carries no mass or inertia).
 /// \note no heap allocation; O(n^2).
 template <typename S, typename D1>
 void computeMassMatrix(const DynamicModelTpl<S>& model,
@@ -30,15 +34,16 @@ void computeMassMatrix(const DynamicModelTpl<S>& model,
   const int n = model.dof();
   internal::checkJointVector<S>(n, q, "q");
   internal::posesAndInertias<S>(model, d, q);
-  internal::compositeInertias(n, d);
-  internal::massFromComposite(n, d);
+  internal::compositeInertias(model, d);
+  internal::massFromComposite(model, d);
 }
 
 /// \brief Coriolis/centrifugal matrix C(q, q') into d.coriolis, in either form (CoriolisForm);
-/// C q' is the same for both. With m = max(i, j):
+/// C q' is the same for both. C_ij = 0 for joints on different branches; otherwise, with m
+/// the farther of i and j from the root (max(i, j), since one is in the other's support):
 ///   Lie:         C_ij = S_i^T (Ic_m S'_j - Bc_m S_j)
 ///   Christoffel: C_ij = S_i^T (Ic_m S'_j - Bc_m S_j / 2 + S_j x* Hc_m / 2)
-/// where Bc, Hc are the suffix sums of M^s ad(V) + ad(V)^T M^s and of h = M^s V: the spatial
+/// where Bc, Hc are the subtree sums of M^s ad(V) + ad(V)^T M^s and of h = M^s V: the spatial
 /// form of MATH.md §7.5's C = sum_r J_r^T (M_r J_r' - ad(V^b_r)^T M_r J_r).
 /// \note no heap allocation; O(n^2).
 template <typename S, typename D1, typename D2>
@@ -53,20 +58,22 @@ void computeCoriolisMatrix(const DynamicModelTpl<S>& model,
   internal::checkJointVector<S>(n, qd, "qd");
   internal::posesAndInertias<S>(model, d, q);
   internal::newtonEulerKernel<S>(model, d, qd, d.zeros, false, true);
-  const Matrix6X<S>& Sx = d.time.kinematics.spatial_screws;
+  const Matrix6X<S>& Sx = d.kinematics.spatial_screws;
+  const std::vector<int>& parents = model.tree().parents();
   const bool chr = form == CoriolisForm::Christoffel;
   const S beta = chr ? S(0.5) : S(1);
-  for (int j = 0; j < n; ++j) {
+  if (!model.isSerial()) d.coriolis.setZero();
+  for (int j = 0; j < n; ++j) {  // i in support(j): m = j
     const std::size_t k = std::size_t(j);
     Vector6<S> u = d.composite[k] * d.screw_rates.col(j) - beta * (d.gyroscopic[k] * Sx.col(j));
     if (chr) u += S(0.5) * internal::forceBracket<S>(Sx.col(j), d.composite_momenta.col(j));
-    for (int i = 0; i <= j; ++i) d.coriolis(i, j) = Sx.col(i).dot(u);
+    for (int i = j; i >= 0; i = parents[std::size_t(i)]) d.coriolis(i, j) = Sx.col(i).dot(u);
   }
-  for (int i = 1; i < n; ++i) {
+  for (int i = 1; i < n; ++i) {  // j in support(i), j < i: m = i
     const std::size_t k = std::size_t(i);
     const Vector6<S> a = d.composite[k] * Sx.col(i);
     const Vector6<S> b = d.gyroscopic[k].transpose() * Sx.col(i);
-    for (int j = 0; j < i; ++j) {
+    for (int j = parents[k]; j >= 0; j = parents[std::size_t(j)]) {
       S c = a.dot(d.screw_rates.col(j)) - beta * b.dot(Sx.col(j));
       if (chr) c += S(0.5) * lieBracket(Sx.col(i), Sx.col(j)).dot(d.composite_momenta.col(i));
       d.coriolis(i, j) = c;

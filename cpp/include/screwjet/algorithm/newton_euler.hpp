@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "screwjet/algorithm/kinematics.hpp"
+#include "screwjet/algorithm/tree_kinematics.hpp"
 #include "screwjet/core/se3.hpp"
 #include "screwjet/model/dynamic_model.hpp"
 #include "screwjet/model/dynamics_data.hpp"
@@ -29,7 +30,7 @@ Vector6<S> forceBracket(const Eigen::MatrixBase<D1>& X, const Eigen::MatrixBase<
 template <typename S>
 void checkDynamicsData(const DynamicModelTpl<S>& model, const DynamicsDataTpl<S>& d) {
   if (d.dof() != model.dof()) {
-    fail("DynamicsData was built for a chain with ", d.dof(), " joints; this model has ",
+    fail("DynamicsData was built for a tree with ", d.dof(), " joints; this model has ",
          model.dof());
   }
 }
@@ -40,21 +41,27 @@ void checkJointVector(int n, const Eigen::MatrixBase<Derived>& x, const char* na
   if (!x.allFinite()) fail(name, ": contains NaN or inf");
 }
 
-// Poses and spatial screws at q, then the spatial inertias M^s_r.
+// Poses and spatial screws at q (the tree's forward kinematics, one pass over the parents),
+// then the spatial inertias M^s_r.
 template <typename S>
 void posesAndInertias(const DynamicModelTpl<S>& model,
                       DynamicsDataTpl<S>& d,
                       const Eigen::Ref<const VectorX<S>>& q) {
-  DataTpl<S>& kin = d.time.kinematics;
-  jointPosesKernel(model.chain(), kin, q);
-  bodyPosesKernel(model.chain(), kin);
+  const TreeTpl<S>& tree = model.tree();
+  TreeDataTpl<S>& kin = d.kinematics;
+  jointPosesLoop<TreeTpl<S>, S>(tree, kin.joint_poses, kin.spatial_screws, q);
   for (int r = 0; r < model.dof(); ++r) {
-    d.spatial_inertias[std::size_t(r)] = model.inertia(r).spatialMatrix(kin.poses[std::size_t(r)]);
+    const std::size_t k = std::size_t(r);
+    kin.poses[k] = kin.joint_poses[k] * tree.jointFrame(r).inverse();
+    d.spatial_inertias[k] = model.inertia(r).spatialMatrix(kin.poses[k]);
   }
 }
 
 // The forward pass of the Newton-Euler recursion (see the file comment) at the poses of
-// posesAndInertias, and the backward sums Fc, Hc, Ic (and Bc when `gyroscopic`).
+// posesAndInertias: body r moves with its parent p plus its own joint, V_r = V_p + S_r q'_r,
+// A_r = A_p + S_r q''_r + [V_r, S_r] q'_r (V_-1 = 0, A_-1 the base acceleration). Then the
+// backward sums over each subtree, children into parents (every child has a larger index):
+// Fc, Hc, Ic (and Bc when `gyroscopic`).
 template <typename S>
 void newtonEulerKernel(const DynamicModelTpl<S>& model,
                        DynamicsDataTpl<S>& d,
@@ -63,58 +70,66 @@ void newtonEulerKernel(const DynamicModelTpl<S>& model,
                        bool gravity,
                        bool gyroscopic) {
   const int n = model.dof();
-  const Matrix6X<S>& Sx = d.time.kinematics.spatial_screws;
-  Vector6<S> V = Vector6<S>::Zero();
-  Vector6<S> A = gravity ? model.baseAcceleration() : Vector6<S>::Zero();
+  const std::vector<int>& parents = model.tree().parents();
+  const Matrix6X<S>& Sx = d.kinematics.spatial_screws;
+  const Vector6<S> base = gravity ? model.baseAcceleration() : Vector6<S>::Zero();
   for (int r = 0; r < n; ++r) {
+    const std::size_t k = std::size_t(r);
+    const int p = parents[k];
     const auto Sr = Sx.col(r);
+    Vector6<S> V = p < 0 ? Vector6<S>::Zero() : Vector6<S>(d.twists.col(p));
+    Vector6<S> A = p < 0 ? base : Vector6<S>(d.accelerations.col(p));
     V += Sr * qd(r);
     const Vector6<S> Sdot = lieBracket(V, Sr);
     A += Sr * qdd(r) + Sdot * qd(r);
     d.twists.col(r) = V;
     d.screw_rates.col(r) = Sdot;
     d.accelerations.col(r) = A;
-    const Matrix6<S>& Ms = d.spatial_inertias[std::size_t(r)];
+    const Matrix6<S>& Ms = d.spatial_inertias[k];
     const Vector6<S> h = Ms * V;
     d.momenta.col(r) = h;
     d.wrenches.col(r) = Ms * A + forceBracket<S>(V, h);
-  }
-  for (int r = n - 1; r >= 0; --r) {
-    const std::size_t k = std::size_t(r);
-    const bool last = r == n - 1;
     d.composite_wrenches.col(r) = d.wrenches.col(r);
-    d.composite_momenta.col(r) = d.momenta.col(r);
-    d.composite[k] = d.spatial_inertias[k];
-    if (!last) {
-      d.composite_wrenches.col(r) += d.composite_wrenches.col(r + 1);
-      d.composite_momenta.col(r) += d.composite_momenta.col(r + 1);
-      d.composite[k] += d.composite[k + 1];
-    }
+    d.composite_momenta.col(r) = h;
+    d.composite[k] = Ms;
     if (gyroscopic) {
-      const Matrix6<S> P = d.spatial_inertias[k] * adMatrix(d.twists.col(r));
+      const Matrix6<S> P = Ms * adMatrix(V);
       d.gyroscopic[k] = P + P.transpose();
-      if (!last) d.gyroscopic[k] += d.gyroscopic[k + 1];
     }
   }
-}
-
-// Composite inertias only (the mass matrix needs no velocities).
-template <typename S>
-void compositeInertias(int n, DynamicsDataTpl<S>& d) {
-  for (int r = n - 1; r >= 0; --r) {
-    const std::size_t k = std::size_t(r);
-    d.composite[k] = d.spatial_inertias[k];
-    if (r + 1 < n) d.composite[k] += d.composite[k + 1];
+  for (int r = n - 1; r > 0; --r) {
+    const int p = parents[std::size_t(r)];
+    if (p < 0) continue;
+    d.composite_wrenches.col(p) += d.composite_wrenches.col(r);
+    d.composite_momenta.col(p) += d.composite_momenta.col(r);
+    d.composite[std::size_t(p)] += d.composite[std::size_t(r)];
+    if (gyroscopic) d.gyroscopic[std::size_t(p)] += d.gyroscopic[std::size_t(r)];
   }
 }
 
-// M_ij = S_i . Ic_j S_j for i <= j (composite rigid bodies), mirrored.
+// Composite inertias only (the mass matrix needs no velocities): Ic_r = sum over sub(r).
 template <typename S>
-void massFromComposite(int n, DynamicsDataTpl<S>& d) {
-  const Matrix6X<S>& Sx = d.time.kinematics.spatial_screws;
+void compositeInertias(const DynamicModelTpl<S>& model, DynamicsDataTpl<S>& d) {
+  const int n = model.dof();
+  const std::vector<int>& parents = model.tree().parents();
+  for (int r = 0; r < n; ++r) d.composite[std::size_t(r)] = d.spatial_inertias[std::size_t(r)];
+  for (int r = n - 1; r > 0; --r) {
+    const int p = parents[std::size_t(r)];
+    if (p >= 0) d.composite[std::size_t(p)] += d.composite[std::size_t(r)];
+  }
+}
+
+// M_ij = S_i . Ic_j S_j for i in support(j) (composite rigid bodies), mirrored; the other
+// entries, joints on different branches, are zero (no body moves with both).
+template <typename S>
+void massFromComposite(const DynamicModelTpl<S>& model, DynamicsDataTpl<S>& d) {
+  const int n = model.dof();
+  const std::vector<int>& parents = model.tree().parents();
+  const Matrix6X<S>& Sx = d.kinematics.spatial_screws;
+  if (!model.isSerial()) d.mass.setZero();
   for (int j = 0; j < n; ++j) {
     const Vector6<S> F = d.composite[std::size_t(j)] * Sx.col(j);
-    for (int i = 0; i <= j; ++i) {
+    for (int i = j; i >= 0; i = parents[std::size_t(i)]) {
       const S m = Sx.col(i).dot(F);
       d.mass(i, j) = m;
       d.mass(j, i) = m;
@@ -124,15 +139,15 @@ void massFromComposite(int n, DynamicsDataTpl<S>& d) {
 
 template <typename S>
 void torquesFromWrenches(int n, DynamicsDataTpl<S>& d, VectorX<S>& out) {
-  const Matrix6X<S>& Sx = d.time.kinematics.spatial_screws;
+  const Matrix6X<S>& Sx = d.kinematics.spatial_screws;
   for (int i = 0; i < n; ++i) out(i) = Sx.col(i).dot(d.composite_wrenches.col(i));
 }
 
 }  // namespace internal
 
 /// \brief Inverse dynamics tau = M(q) q'' + C(q, q') q' + g(q) into d.tau, by the recursive
-/// O(n) Newton-Euler pass of the file comment (spatial frame; gravity as the base
-/// acceleration (0, -g)).
+/// O(n) Newton-Euler pass of the file comment over the tree's parents (spatial frame; gravity
+/// as the base acceleration (0, -g)).
 /// \throws std::invalid_argument for vectors of the wrong size or not finite.
 /// \note no heap allocation.
 template <typename S, typename D1, typename D2, typename D3>

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include "screwjet/algorithm/kinematics.hpp"
 #include "screwjet/core/dispatch.hpp"
@@ -36,34 +37,47 @@ Vector6<S> shiftToPoint(const Eigen::MatrixBase<D>& X, const Vector3<S>& p) {
   return out;
 }
 
-// The forward recursion (MATH.md §6), joints 0..joints-1, q^(l) = qs row l (zero past the
-// last row):
-//   S_i^(m+1) = sum_{l=0..m} C(m, l) [V_{i-1}^(l), S_i^(m-l)]
-//   V_i^(l)   = V_{i-1}^(l) + sum_{m=0..l} C(l, m) S_i^(m) q_i^(l-m+1)
-template <int K, typename S>
-void timeRecursion(TimeDataTpl<S>& t,
-                   const Eigen::Ref<const RowMatrixX<typename TimeDataTpl<S>::Scalar>>& qs,
-                   int joints) {
+// The forward recursion (MATH.md §6) over joints 0..joints-1 of a tree, q^(l) = qs row l
+// (zero past the last row), p = parent(i) (i - 1 on a chain; no term for a root joint):
+//   S_i^(m+1) = sum_{l=0..m} C(m, l) [V_p^(l), S_i^(m-l)]
+//   V_i^(l)   = V_p^(l) + sum_{m=0..l} C(l, m) S_i^(m) q_i^(l-m+1)
+template <int K, typename S, typename Parent>
+void twistSeriesLoop(const Parent& parent,
+                     const Matrix6X<S>& spatial_screws,
+                     std::vector<Matrix6X<S>>& screw_rates,
+                     std::vector<Matrix6X<S>>& body_twists,
+                     const Eigen::Ref<const RowMatrixX<S>>& qs,
+                     int joints) {
   constexpr Pascal<K> C;
   const Eigen::Index rows = qs.rows();
   auto qd = [&](int l, int i) { return l < rows ? qs(l, i) : S(0); };
   for (int i = 0; i < joints; ++i) {
-    t.screw_rates[0].col(i) = t.kinematics.spatial_screws.col(i);
+    const int p = parent(i);
+    screw_rates[0].col(i) = spatial_screws.col(i);
     for (int m = 0; m < K; ++m) {
       Vector6<S> acc = Vector6<S>::Zero();
-      if (i > 0) {
+      if (p >= 0) {
         for (int l = 0; l <= m; ++l) {
-          acc += S(C(m, l)) * lieBracket(t.body_twists[l].col(i - 1), t.screw_rates[m - l].col(i));
+          acc += S(C(m, l)) * lieBracket(body_twists[l].col(p), screw_rates[m - l].col(i));
         }
       }
-      t.screw_rates[m + 1].col(i) = acc;
+      screw_rates[m + 1].col(i) = acc;
     }
     for (int l = 0; l <= K; ++l) {
-      Vector6<S> V = i > 0 ? Vector6<S>(t.body_twists[l].col(i - 1)) : Vector6<S>::Zero();
-      for (int m = 0; m <= l; ++m) V += (S(C(l, m)) * qd(l - m + 1, i)) * t.screw_rates[m].col(i);
-      t.body_twists[l].col(i) = V;
+      Vector6<S> V = p >= 0 ? Vector6<S>(body_twists[l].col(p)) : Vector6<S>::Zero();
+      for (int m = 0; m <= l; ++m) V += (S(C(l, m)) * qd(l - m + 1, i)) * screw_rates[m].col(i);
+      body_twists[l].col(i) = V;
     }
   }
+}
+
+// twistSeriesLoop on a chain's TimeData (parents i - 1).
+template <int K, typename S>
+void timeRecursion(TimeDataTpl<S>& t,
+                   const Eigen::Ref<const RowMatrixX<typename TimeDataTpl<S>::Scalar>>& qs,
+                   int joints) {
+  twistSeriesLoop<K, S>([](int i) { return i - 1; }, t.kinematics.spatial_screws, t.screw_rates,
+                        t.body_twists, qs, joints);
 }
 
 // Body frame F (moving with spatial twist V_t): Ad(F^-1) D^j X for j = 0..K, with

@@ -1,37 +1,57 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// DynamicModelTpl: a chain, the inertia of each of its bodies and gravity (MATH.md §7.5).
+// DynamicModelTpl: a kinematic tree, the inertia of each of its bodies and gravity (MATH.md
+// §7.5, §9).
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "screwjet/core/errors.hpp"
 #include "screwjet/model/chain.hpp"
 #include "screwjet/model/inertia.hpp"
+#include "screwjet/model/tree.hpp"
 
 namespace screwjet {
 
-/// \brief An immutable chain with one InertiaTpl per body (body r in body r's frame, the frame
-/// of ChainTpl: C_r = C_{r-1} B_r exp(X_r q_r)) and the gravity vector in the base (spatial)
-/// frame, (0, 0, -9.81) by default as in URDF and Pinocchio. The ground carries no inertia.
+/// \brief An immutable kinematic tree with one InertiaTpl per body (body r in body r's frame,
+/// the frame of TreeTpl: C_r = C_parent(r) B_r exp(X_r q_r)) and the gravity vector in the
+/// base (spatial) frame, (0, 0, -9.81) by default as in URDF and Pinocchio. The ground carries
+/// no inertia. A serial chain is the tree whose parents are r - 1 (TreeTpl::fromChain): every
+/// dynamics algorithm runs over the tree's parents, the chain being no special case.
 /// Immutable after construction: one model may be shared by any number of threads.
 template <typename Scalar_>
 class DynamicModelTpl {
  public:
   using Scalar = Scalar_;
 
-  /// \throws std::invalid_argument unless there is exactly one inertia per joint and gravity
-  /// is finite.
-  DynamicModelTpl(ChainTpl<Scalar> chain, std::vector<InertiaTpl<Scalar>> inertias,
-                  const Vector3<Scalar>& gravity = Vector3<Scalar>(Scalar(0), Scalar(0), Scalar(-9.81)))
-      : chain_(std::move(chain)), inertias_(std::move(inertias)), gravity_(gravity) {
-    if (int(inertias_.size()) != chain_.dof()) {
-      internal::fail("inertias: expected ", chain_.dof(), " (one per body), got ", inertias_.size());
+  /// \throws std::invalid_argument unless there is exactly one inertia per joint (body) and
+  /// gravity is finite.
+  DynamicModelTpl(TreeTpl<Scalar> tree,
+                  std::vector<InertiaTpl<Scalar>> inertias,
+                  const Vector3<Scalar>& gravity = Vector3<Scalar>(Scalar(0),
+                                                                   Scalar(0),
+                                                                   Scalar(-9.81)))
+      : tree_(std::move(tree)), inertias_(std::move(inertias)), gravity_(gravity) {
+    if (int(inertias_.size()) != tree_.dof()) {
+      internal::fail("inertias: expected ", tree_.dof(), " (one per body), got ", inertias_.size());
     }
     if (!gravity.allFinite()) internal::fail("gravity: contains NaN or inf");
+    for (int r = 0; r < tree_.dof(); ++r) serial_ = serial_ && tree_.parent(r) == r - 1;
   }
 
-  int dof() const { return chain_.dof(); }
-  const ChainTpl<Scalar>& chain() const { return chain_; }
+  /// The serial chain as the tree with parents r - 1 (the same bodies and frames).
+  DynamicModelTpl(const ChainTpl<Scalar>& chain,
+                  std::vector<InertiaTpl<Scalar>> inertias,
+                  const Vector3<Scalar>& gravity = Vector3<Scalar>(Scalar(0),
+                                                                   Scalar(0),
+                                                                   Scalar(-9.81)))
+      : DynamicModelTpl(TreeTpl<Scalar>::fromChain(chain), std::move(inertias), gravity) {}
+
+  int dof() const { return tree_.dof(); }
+  const TreeTpl<Scalar>& tree() const { return tree_; }
+  /// True when every parent is the previous joint (a serial chain): every pair of joints is
+  /// then on one path, so no entry of M, C or the derivatives is structurally zero.
+  bool isSerial() const { return serial_; }
   const InertiaTpl<Scalar>& inertia(int r) const { return inertias_.at(std::size_t(r)); }
   const std::vector<InertiaTpl<Scalar>>& inertias() const { return inertias_; }
   /// Gravity g in the base frame (m/s^2).
@@ -45,9 +65,10 @@ class DynamicModelTpl {
   }
 
  private:
-  ChainTpl<Scalar> chain_;
+  TreeTpl<Scalar> tree_;
   std::vector<InertiaTpl<Scalar>> inertias_;
   Vector3<Scalar> gravity_;
+  bool serial_ = true;
 };
 
 using DynamicModel = DynamicModelTpl<double>;

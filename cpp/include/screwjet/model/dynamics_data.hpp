@@ -11,11 +11,13 @@
 #include "screwjet/core/se3.hpp"
 #include "screwjet/model/data.hpp"
 #include "screwjet/model/dynamic_model.hpp"
-#include "screwjet/model/time_data.hpp"
+#include "screwjet/model/tree.hpp"
+#include "screwjet/model/tree_data.hpp"
 
 namespace screwjet {
 
-/// \brief Workspace of the dynamics algorithms for one chain. Every buffer is sized here;
+/// \brief Workspace of the dynamics algorithms for one tree (a chain is the tree with parents
+/// r - 1). Every buffer is sized here;
 /// the compute* functions never allocate. One workspace must not be used by two threads at
 /// once.
 template <typename Scalar_>
@@ -24,29 +26,33 @@ struct DynamicsDataTpl {
   using MatrixX = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   using RowMatrix = RowMatrixX<Scalar>;
 
-  /// Number of joints n of the chain this workspace was built for.
+  /// Number of joints n of the tree this workspace was built for.
   int dof() const { return dof_; }
   int dof_ = 0;  ///< set by the constructor; read it with dof()
   int max_order = 0;         ///< highest time derivative tau^(k) (inverse dynamics along a motion)
   int derivative_order = 0;  ///< highest order of the mass-matrix partial derivatives
 
-  /// Kinematics (spatial screws, joint and body poses) and the series of the twist recursion
-  /// (screw_rates[m] = S^(m), body_twists[l] = V^(l), l, m = 0..max_order + 1).
-  TimeDataTpl<Scalar> time;
+  /// Kinematics at q: joint and body poses, spatial screws S_r (tree_kinematics.hpp).
+  TreeDataTpl<Scalar> kinematics;
+  /// The series of the twist recursion along a motion: screw_series[m] = S^(m) and
+  /// twist_series[l] = V^(l) (6 x n each), l, m = 0..max_order + 1.
+  std::vector<Matrix6X<Scalar>> screw_series, twist_series;
 
+  // Sums "over s in sub(r)" run over body r and every body it carries (its subtree).
   std::vector<Matrix6<Scalar>> spatial_inertias;  ///< M^s_r (6x6 each)
-  std::vector<Matrix6<Scalar>> composite;         ///< Ic_r = sum_{s >= r} M^s_s
-  /// Bc_r = sum_{s >= r} (M^s_s ad(V_s) + ad(V_s)^T M^s_s) (= -sum d/dt M^s_s).
+  std::vector<Matrix6<Scalar>> composite;         ///< Ic_r = sum_{s in sub(r)} M^s_s
+  /// Bc_r = sum_{s in sub(r)} (M^s_s ad(V_s) + ad(V_s)^T M^s_s) (= -sum d/dt M^s_s).
   std::vector<Matrix6<Scalar>> gyroscopic;
   Matrix6X<Scalar> twists;              ///< V_r
   Matrix6X<Scalar> accelerations;       ///< A_r (including the base acceleration (0, -g))
   Matrix6X<Scalar> screw_rates;         ///< S'_r = [V_r, S_r]
   Matrix6X<Scalar> momenta;             ///< h_r = M^s_r V_r
   Matrix6X<Scalar> wrenches;            ///< F_r
-  Matrix6X<Scalar> composite_wrenches;  ///< Fc_r = sum_{s >= r} F_s
-  Matrix6X<Scalar> composite_momenta;   ///< Hc_r = sum_{s >= r} h_s
+  Matrix6X<Scalar> composite_wrenches;  ///< Fc_r = sum_{s in sub(r)} F_s
+  Matrix6X<Scalar> composite_momenta;   ///< Hc_r = sum_{s in sub(r)} h_s
   Matrix6X<Scalar> scratch;             ///< 6 x n
   Matrix6X<Scalar> scratch2;            ///< 6 x n
+  Matrix6X<Scalar> scratch3;            ///< 6 x n
 
   MatrixX mass;                     ///< M(q), n x n
   MatrixX coriolis;                 ///< C(q, q'), n x n
@@ -68,28 +74,32 @@ struct DynamicsDataTpl {
   RowMatrix motor_positions;                   ///< SEA: theta^(l), (max_order + 1) x n
   RowMatrix motor_torques;                     ///< SEA: tau_m^(l), (max_order - 1) x n
 
-  /// Mass-matrix derivatives: one body-frame Data per body (Frame::Body, body r), the column
-  /// offsets of their blocks, M_r times their blocks, and the result:
+  /// Mass-matrix derivatives: the chain of each body's path (TreeTpl::path), one body-frame
+  /// Data per body on it (Frame::Body, its last body), the column offsets of their blocks,
+  /// M_r times their blocks, the path's joint values, and the result:
   /// mass_derivatives[v] is (n n) x C(n + v - 1, v), row i n + j, column c the c-th sorted
   /// multiset a (colex order, as derivativeIndex / fk_derivatives) of d^v M_ij / dq_a.
+  std::vector<ChainTpl<Scalar>> paths;
   std::vector<DataTpl<Scalar>> bodies;
   std::vector<std::vector<std::vector<std::int64_t>>> offsets;  ///< [r][u][i]
   std::vector<Matrix6X<Scalar>> weighted;                       ///< [u] 6 x entries
   std::vector<MatrixX> mass_derivatives;
+  VectorX<Scalar> path_q;             ///< q on one path, n entries (the first ones used)
+  internal::BinomialTable binomials;  ///< colex ranks in the tree's joint numbering
 
   /// \param[in] max_order_         highest time derivative of tau, 0..kMaxOrder
   /// \param[in] derivative_order_  highest order of d^v M / dq^v, 0..kMaxOrder (0: none)
   /// \param[in] memory_limit       refuse (std::invalid_argument) a per-body derivative
   ///                               workspace larger than this
   /// \note allocates; the only place the dynamics does.
-  explicit DynamicsDataTpl(const ChainTpl<Scalar>& chain,
+  explicit DynamicsDataTpl(const TreeTpl<Scalar>& tree,
                            int max_order_ = 0,
                            int derivative_order_ = 0,
                            std::size_t memory_limit = kDefaultMemoryLimit)
-      : dof_(chain.dof()),
+      : dof_(tree.dof()),
         max_order(max_order_),
         derivative_order(derivative_order_),
-        time(chain, 0, Frame::Spatial) {
+        kinematics(tree) {
     if (max_order < 0 || max_order > kMaxOrder) {
       internal::fail("order of the time derivatives must be in 0..", kMaxOrder, "; got ",
                      max_order);
@@ -100,14 +110,14 @@ struct DynamicsDataTpl {
     }
     const int n = dof_;
     const int K = max_order + 1;  // twist series V^(0..K)
-    time.max_order = K;
-    time.screw_rates.assign(std::size_t(K) + 1, Matrix6X<Scalar>::Zero(6, n));
-    time.body_twists.assign(std::size_t(K) + 1, Matrix6X<Scalar>::Zero(6, n));
+    screw_series.assign(std::size_t(K) + 1, Matrix6X<Scalar>::Zero(6, n));
+    twist_series.assign(std::size_t(K) + 1, Matrix6X<Scalar>::Zero(6, n));
     spatial_inertias.assign(std::size_t(n), Matrix6<Scalar>::Zero());
     composite.assign(std::size_t(n), Matrix6<Scalar>::Zero());
     gyroscopic.assign(std::size_t(n), Matrix6<Scalar>::Zero());
-    for (Matrix6X<Scalar>* m : {&twists, &accelerations, &screw_rates, &momenta, &wrenches,
-                                &composite_wrenches, &composite_momenta, &scratch, &scratch2}) {
+    for (Matrix6X<Scalar>* m :
+         {&twists, &accelerations, &screw_rates, &momenta, &wrenches, &composite_wrenches,
+          &composite_momenta, &scratch, &scratch2, &scratch3}) {
       m->setZero(6, n);
     }
     for (MatrixX* m : {&mass, &coriolis, &dtau_dq, &dtau_dv}) m->setZero(n, n);
@@ -123,13 +133,16 @@ struct DynamicsDataTpl {
     motor_torques.setZero(std::max(0, max_order - 1), n);
     if (derivative_order > 0) {
       const int v = derivative_order;
+      paths.reserve(std::size_t(n));
       bodies.reserve(std::size_t(n));
       offsets.resize(std::size_t(n));
       for (int r = 0; r < n; ++r) {
-        bodies.emplace_back(chain, v, Frame::Body, r, memory_limit);
+        paths.push_back(tree.path(r));
+        const int m = paths.back().dof();
+        bodies.emplace_back(paths.back(), v, Frame::Body, m - 1, memory_limit);
         offsets[std::size_t(r)].resize(std::size_t(v) + 1);
         for (int u = 0; u <= v; ++u) {
-          offsets[std::size_t(r)][std::size_t(u)] = internal::columnOffsets(Frame::Body, r + 1, u);
+          offsets[std::size_t(r)][std::size_t(u)] = internal::columnOffsets(Frame::Body, m, u);
         }
       }
       weighted.resize(std::size_t(v) + 1);
@@ -140,8 +153,25 @@ struct DynamicsDataTpl {
       for (int u = 1; u <= v; ++u) {
         mass_derivatives[std::size_t(u)].setZero(n * n, internal::multisetCount(n, u));
       }
+      path_q.setZero(n);
+      binomials = internal::BinomialTable(n + v, v);
     }
   }
+
+  /// The workspace of a model's tree.
+  explicit DynamicsDataTpl(const DynamicModelTpl<Scalar>& model,
+                           int max_order_ = 0,
+                           int derivative_order_ = 0,
+                           std::size_t memory_limit = kDefaultMemoryLimit)
+      : DynamicsDataTpl(model.tree(), max_order_, derivative_order_, memory_limit) {}
+
+  /// The workspace of a serial chain (the tree TreeTpl::fromChain(chain)).
+  explicit DynamicsDataTpl(const ChainTpl<Scalar>& chain,
+                           int max_order_ = 0,
+                           int derivative_order_ = 0,
+                           std::size_t memory_limit = kDefaultMemoryLimit)
+      : DynamicsDataTpl(
+          TreeTpl<Scalar>::fromChain(chain), max_order_, derivative_order_, memory_limit) {}
 };
 
 using DynamicsData = DynamicsDataTpl<double>;

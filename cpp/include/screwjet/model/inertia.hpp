@@ -33,23 +33,34 @@ Matrix6<S> inertiaMatrix(S m, const Vector3<S>& c, const Matrix3<S>& Ic) {
 
 /// \brief Inertia of one rigid body, in its body frame: mass m > 0, centre of mass c and the
 /// rotational inertia I_c about the centre of mass (symmetric positive definite, principal
-/// moments satisfying the triangle inequality I_1 + I_2 >= I_3), as in URDF's <inertial>.
+/// moments satisfying the triangle inequality I_1 + I_2 >= I_3), as in URDF's <inertial>; or
+/// a massless body, m = 0 with I_c = 0 (a URDF link without <inertial>: a frame, a sensor
+/// mount), whose 6x6 matrix is zero.
 template <typename Scalar_>
 class InertiaTpl {
  public:
   using Scalar = Scalar_;
 
-  /// \throws std::invalid_argument for a non-positive or non-finite mass, a non-finite centre
-  /// of mass, or an inertia that is not symmetric positive definite or violates the triangle
-  /// inequality (relative tolerance `tol` on the largest moment).
+  /// \throws std::invalid_argument for a negative or non-finite mass, a non-finite centre of
+  /// mass, a mass 0 with a nonzero inertia, or (mass > 0) an inertia that is not symmetric
+  /// positive definite or violates the triangle inequality (relative tolerance `tol` on the
+  /// largest moment).
   InertiaTpl(Scalar mass, const Vector3<Scalar>& com, const Matrix3<Scalar>& inertia,
              Scalar tol = Scalar(1e-9))
       : m_(mass), c_(com), I_(inertia) {
-    if (!(std::isfinite(double(mass)) && mass > Scalar(0))) {
-      internal::fail("mass: expected a positive finite number, got ", mass);
+    if (!(std::isfinite(double(mass)) && mass >= Scalar(0))) {
+      internal::fail("mass: expected a finite number >= 0 (0: a massless body), got ", mass);
     }
     if (!com.allFinite()) internal::fail("com: contains NaN or inf");
     if (!inertia.allFinite()) internal::fail("inertia: contains NaN or inf");
+    if (mass == Scalar(0)) {
+      // A body without mass has no rotational inertia either (I_c sums m_k |r_k|^2 terms).
+      if (inertia.cwiseAbs().maxCoeff() != Scalar(0)) {
+        internal::fail("mass: 0 (a massless body) needs a zero inertia, got max |I| = ",
+                       inertia.cwiseAbs().maxCoeff());
+      }
+      return;
+    }
     const Scalar scale = std::max(inertia.cwiseAbs().maxCoeff(), std::numeric_limits<Scalar>::min());
     const Scalar asym = (inertia - inertia.transpose()).cwiseAbs().maxCoeff();
     if (asym > tol * scale) {
