@@ -47,7 +47,8 @@ void computeInverseDynamicsDerivatives(const DynamicModelTpl<S>& model,
   internal::torquesFromWrenches(n, d, d.tau);
   const Matrix6X<S>& Sx = d.kinematics.spatial_screws;
   const std::vector<int>& parents = model.tree().parents();
-  if (!model.isSerial()) {
+  const bool serial = model.isSerial();
+  if (!serial) {
     d.dtau_dq.setZero();
     d.dtau_dv.setZero();
   }
@@ -60,7 +61,6 @@ void computeInverseDynamicsDerivatives(const DynamicModelTpl<S>& model,
     const auto Sk = Sx.col(k);
     const auto Sdk = d.screw_rates.col(k);
     const Vector6<S> u = -lieBracket(Sk, d.accelerations.col(k)) - lieBracket(Sdk, d.twists.col(k));
-    d.scratch3.col(k) = u;
     // i in support(k): m = k, one wrench rate for the whole column
     const Vector6<S> dF =
         internal::forceBracket<S>(Sk, d.composite_wrenches.col(k)) + d.composite[kk] * u
@@ -71,16 +71,12 @@ void computeInverseDynamicsDerivatives(const DynamicModelTpl<S>& model,
       d.dtau_dq(i, k) = Sx.col(i).dot(dF);
       d.dtau_dv(i, k) = Sx.col(i).dot(dFv);
     }
-  }
-  // k in support(i), k < i: m = i; S_i . (S_k x* Fc_i) = -[S_k, S_i] . Fc_i cancels the
-  // dS_i/dq_k term
-  for (int i = 1; i < n; ++i) {
-    const auto Hc = d.composite_momenta.col(i);
-    for (int k = parents[std::size_t(i)]; k >= 0; k = parents[std::size_t(k)]) {
-      const auto Sk = Sx.col(k);
-      const auto Sdk = d.screw_rates.col(k);
-      d.dtau_dq(i, k) = d.scratch.col(i).dot(d.scratch3.col(k)) - lieBracket(Sdk, Sx.col(i)).dot(Hc)
-                        - d.scratch2.col(i).dot(Sdk);
+    // i carried by k: m = i; S_i . (S_k x* Fc_i) = -[S_k, S_i] . Fc_i cancels the dS_i/dq_k term
+    for (int i = k + 1; i < n; ++i) {
+      if (!serial && !model.carries(k, i)) continue;
+      const auto Hc = d.composite_momenta.col(i);
+      d.dtau_dq(i, k) =
+          d.scratch.col(i).dot(u) - lieBracket(Sdk, Sx.col(i)).dot(Hc) - d.scratch2.col(i).dot(Sdk);
       d.dtau_dv(i, k) = S(2) * d.scratch.col(i).dot(Sdk) - d.scratch2.col(i).dot(Sk)
                         - lieBracket(Sk, Sx.col(i)).dot(Hc);
     }

@@ -52,6 +52,13 @@ class DynamicModelTpl {
   /// True when every parent is the previous joint (a serial chain): every pair of joints is
   /// then on one path, so no entry of M, C or the derivatives is structurally zero.
   bool isSerial() const { return serial_; }
+  /// True when joint k moves body i (k in support(i)): the support of i passes through k at
+  /// k's depth.
+  bool carries(int k, int i) const {
+    const std::vector<int>& path = tree_.support(i);
+    const std::size_t depth = tree_.support(k).size() - 1;
+    return depth < path.size() && path[depth] == k;
+  }
   const InertiaTpl<Scalar>& inertia(int r) const { return inertias_.at(std::size_t(r)); }
   const std::vector<InertiaTpl<Scalar>>& inertias() const { return inertias_; }
   /// Gravity g in the base frame (m/s^2).

@@ -52,7 +52,6 @@ struct DynamicsDataTpl {
   Matrix6X<Scalar> composite_momenta;   ///< Hc_r = sum_{s in sub(r)} h_s
   Matrix6X<Scalar> scratch;             ///< 6 x n
   Matrix6X<Scalar> scratch2;            ///< 6 x n
-  Matrix6X<Scalar> scratch3;            ///< 6 x n
 
   MatrixX mass;                     ///< M(q), n x n
   MatrixX coriolis;                 ///< C(q, q'), n x n
@@ -115,9 +114,8 @@ struct DynamicsDataTpl {
     spatial_inertias.assign(std::size_t(n), Matrix6<Scalar>::Zero());
     composite.assign(std::size_t(n), Matrix6<Scalar>::Zero());
     gyroscopic.assign(std::size_t(n), Matrix6<Scalar>::Zero());
-    for (Matrix6X<Scalar>* m :
-         {&twists, &accelerations, &screw_rates, &momenta, &wrenches, &composite_wrenches,
-          &composite_momenta, &scratch, &scratch2, &scratch3}) {
+    for (Matrix6X<Scalar>* m : {&twists, &accelerations, &screw_rates, &momenta, &wrenches,
+                                &composite_wrenches, &composite_momenta, &scratch, &scratch2}) {
       m->setZero(6, n);
     }
     for (MatrixX* m : {&mass, &coriolis, &dtau_dq, &dtau_dv}) m->setZero(n, n);
