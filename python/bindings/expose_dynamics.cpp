@@ -28,7 +28,7 @@ struct PyDynamicModel {
 
 // The mass's type is checked here, its value by Inertia's constructor.
 Inertia makeInertia(const py::handle& mass_arg, const py::handle& com, const py::handle& inertia) {
-  const double mass = parseNumber(mass_arg, "mass", "a positive finite number");
+  const double mass = parseNumber(mass_arg, "mass", "a finite number >= 0");
   const Array I = asArray(inertia, "inertia");
   requireShape(I, {3, 3}, "inertia");
   requireFinite(I, "inertia");
@@ -155,7 +155,8 @@ void exposeDynamics(py::module_& m) {
 Parameters
 ----------
 mass : float
-    m > 0 (kg).
+    m >= 0 (kg); 0 for a massless body (a URDF link without <inertial>),
+    with a zero inertia.
 com : (3,) array
     Centre of mass c in the body frame (m).
 inertia : (3, 3) array
@@ -166,7 +167,8 @@ inertia : (3, 3) array
 Raises
 ------
 ValueError
-    For a non-positive mass, non-finite numbers or an inertia that no rigid body has.
+    For a negative mass, a mass 0 with a nonzero inertia, non-finite numbers or an inertia
+    that no rigid body has.
 
 Notes
 -----

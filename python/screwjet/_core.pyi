@@ -260,7 +260,8 @@ class Inertia:
     Parameters
     ----------
     mass : float
-        m > 0 (kg).
+        m >= 0 (kg); 0 for a massless body (a URDF link without <inertial>),
+        with a zero inertia.
     com : (3,) array
         Centre of mass c in the body frame (m).
     inertia : (3, 3) array
@@ -271,7 +272,8 @@ class Inertia:
     Raises
     ------
     ValueError
-        For a non-positive mass, non-finite numbers or an inertia that no rigid body has.
+        For a negative mass, a mass 0 with a nonzero inertia, non-finite numbers or an inertia
+        that no rigid body has.
     
     Notes
     -----

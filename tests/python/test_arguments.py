@@ -234,7 +234,7 @@ def test_inertias_items_must_be_inertias(item):
 
 
 def test_bool_mass_is_not_one_kilogram():
-    with pytest.raises(TypeError, match=r"mass: expected a positive finite number, got True"):
+    with pytest.raises(TypeError, match=r"mass: expected a finite number >= 0, got True"):
         sj.Inertia(mass=True, com=[0, 0, 0], inertia=np.eye(3))
     with pytest.raises(TypeError, match=r"mass: .*got '2' \(str\)"):
         sj.Inertia("2", [0, 0, 0], np.eye(3))

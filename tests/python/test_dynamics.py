@@ -334,6 +334,25 @@ def test_bad_inertias(args, match):
         sj.Inertia(*args)
 
 
+def test_massless_bodies():
+    """Mass 0 with a zero inertia (a URDF link without <inertial>) is a body; forward dynamics
+    refuses a joint that moves no mass, naming it, instead of returning NaN."""
+    none = sj.Inertia(0.0, [0.1, 0.0, 0.0], np.zeros((3, 3)))
+    np.testing.assert_array_equal(none.matrix(), np.zeros((6, 6)))
+    with pytest.raises(ValueError, match="mass: 0"):
+        sj.Inertia(0.0, [0, 0, 0], GOOD_I)
+    case, model, _ = build("planar_3R")
+    good = list(model.inertias)
+    q, qd, qdd = motion(case, 3)
+    middle = sj.DynamicModel(case.chain, [good[0], none, good[2]])
+    tau = sj.inverse_dynamics(middle, q, qd, qdd)
+    np.testing.assert_allclose(sj.forward_dynamics(middle, q, qd, tau), qdd, atol=1e-9)
+    leaf = sj.DynamicModel(case.chain, [good[0], good[1], none])
+    assert np.all(np.isfinite(sj.inverse_dynamics(leaf, q, qd, qdd)))
+    with pytest.raises(ValueError, match=r"M\(q\) is singular: joint 2"):
+        sj.forward_dynamics(leaf, q, qd, tau)
+
+
 def test_bad_models_and_arguments():
     case, model, _ = build("planar_3R")
     good = list(model.inertias)
