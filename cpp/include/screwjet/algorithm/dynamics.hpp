@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Motion equations of a kinematic tree, the serial chain included (MATH.md §7.5, §9): mass
+// Motion equations of a kinematic tree, the serial chain included (MATH.md §7.5, §8): mass
 // matrix, Coriolis matrix (Lie-group and Christoffel forms), gravity, recursive Newton-Euler
-// inverse dynamics, forward dynamics, the partial derivatives of M of any order (from the screw
-// derivatives, MATH.md §4), the derivatives of the inverse dynamics in q and q', its time
-// derivatives of any order along a joint motion (Leibniz over the Newton-Euler recursion, MATH.md
-// §6) and the motor trajectory of series elastic actuators. Each part is a header of its own
-// (included below); this one adds the allocating conveniences.
+// inverse dynamics, forward dynamics, the partial derivatives of M of any order (from the
+// screw derivatives, MATH.md §4), the derivatives of the inverse dynamics in q and q', its
+// time derivatives of any order along a joint motion (Leibniz over the Newton-Euler
+// recursion, MATH.md §6) and the motor trajectory of series elastic actuators. Each part is a
+// header of its own (included below); this one adds the allocating conveniences.
 //
 // Everything runs in the spatial (base) frame, where the backward pass needs no transforms;
 // p = parent(r) (r - 1 on a chain), sub(i) body i and every body it carries:

@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// DynamicModelTpl: a kinematic tree, the inertia of each of its bodies and gravity (MATH.md
-// §7.5, §9).
+// DynamicModelTpl: a kinematic tree, its bodies' inertias and gravity (MATH.md §7.5, §8).
 #pragma once
 
 #include <utility>
