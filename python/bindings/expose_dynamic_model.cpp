@@ -14,7 +14,7 @@ namespace {
 
 // The mass's type is checked here, its value by Inertia's constructor.
 Inertia makeInertia(const py::handle& mass_arg, const py::handle& com, const py::handle& inertia) {
-  const double mass = parseNumber(mass_arg, "mass", "a positive finite number");
+  const double mass = parseNumber(mass_arg, "mass", "a finite number >= 0");
   const Array I = asArray(inertia, "inertia");
   requireShape(I, {3, 3}, "inertia");
   requireFinite(I, "inertia");
