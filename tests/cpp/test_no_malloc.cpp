@@ -182,4 +182,37 @@ TEST(NoMalloc, RepeatedCallsDoNotAllocate) {
   EXPECT_NO_ALLOCATION();
 }
 
+// The tree: whole-tree forward kinematics, the Jacobians of several targets, a path's
+// configuration gather, its screw derivatives and their dense export in tree joint numbers.
+TEST(NoMalloc, TreeComputePathsDoNotAllocate) {
+  const int n = 6;
+  const auto spec = randomChainSpec(n, 4);
+  const std::vector<int> parents{-1, 0, 1, 0, 3, -1};
+  const screwjet::Tree tree = screwjet::Tree::fromSpatial(spec.screws, parents, spec.body_poses,
+                                                          spec.kinds, {}, {{"hand", 4, spec.home}});
+  const Eigen::VectorXd q = randomConfiguration(n, 5);
+  const std::vector<screwjet::TreeTarget> targets{screwjet::TreeTarget::frame(tree, 0),
+                                                  screwjet::TreeTarget::onBody(tree, 2),
+                                                  screwjet::TreeTarget::onBody(tree, 5)};
+  screwjet::TreeData fk(tree);
+  screwjet::TreeJacobiansData jacobians(tree, int(targets.size()));
+  const screwjet::TreePath path = screwjet::TreePath::of(tree, targets[0]);
+  Eigen::VectorXd qp(path.chain.dof());
+  std::vector<double> buffer(screwjet::denseScalarCount(n, 3));
+  for (Frame frame : kFrames) {
+    SCOPED_TRACE(screwjet::frameName(frame));
+    Data data(path.chain, 3, frame);
+    NoAllocationScope scope;
+    screwjet::computeTreeForwardKinematics(tree, fk, q);
+    screwjet::computeTreeJacobians(tree, jacobians, q, targets, frame);
+    path.gather(q, qp);
+    screwjet::computeScrewDerivatives(path.chain, data, qp, 3);
+    for (int v = 1; v <= 3; ++v)
+      path.writeDense(data.derivatives[std::size_t(v)], frame, v, buffer.data());
+    scope.release();
+    EXPECT_NO_ALLOCATION();
+    EXPECT_GT(jacobians.jacobians[0].norm(), 0.0);
+  }
+}
+
 }  // namespace
