@@ -102,6 +102,15 @@ TEST(TreeJacobians, EveryTargetAgainstTheSupportProduct) {
         EXPECT_MATRIX_NEAR(data.jacobians[k], referenceJacobian(t, b, tips[k], q, frame), 1e-11);
       }
     }
+    // The same workspace with the targets in reverse order: each Jacobian now holds another
+    // path, and its old path's columns must be zero again.
+    std::vector<screwjet::TreeTarget> reversed(targets.rbegin(), targets.rend());
+    screwjet::computeTreeJacobians(tree, data, q, reversed, Frame::Body);
+    for (std::size_t k = 0; k < reversed.size(); ++k) {
+      const std::size_t from = targets.size() - 1 - k;
+      EXPECT_MATRIX_NEAR(data.jacobians[k],
+                         referenceJacobian(t, reversed[k].body, tips[from], q, Frame::Body), 1e-11);
+    }
   }
 }
 

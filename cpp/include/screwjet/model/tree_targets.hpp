@@ -54,6 +54,9 @@ struct TreeJacobiansDataTpl {
   TreeDataTpl<Scalar> kinematics;
   std::vector<SE3> target_poses;            ///< the pose of each target
   std::vector<Matrix6X<Scalar>> jacobians;  ///< (6, n) per target, zero off its path
+  /// The body whose path jacobians[t] was last filled for (-1: all zero), so that a call for
+  /// the same targets writes the path columns only.
+  std::vector<int> filled_bodies;
 
   int dof() const { return kinematics.dof(); }
   int targets() const { return int(jacobians.size()); }
@@ -62,7 +65,8 @@ struct TreeJacobiansDataTpl {
   TreeJacobiansDataTpl(const TreeTpl<Scalar>& tree, int targets)
       : kinematics(tree),
         target_poses(std::size_t(targets < 0 ? 0 : targets)),
-        jacobians(std::size_t(targets < 0 ? 0 : targets), Matrix6X<Scalar>::Zero(6, tree.dof())) {
+        jacobians(std::size_t(targets < 0 ? 0 : targets), Matrix6X<Scalar>::Zero(6, tree.dof())),
+        filled_bodies(std::size_t(targets < 0 ? 0 : targets), -1) {
     if (targets < 0) internal::fail("targets: expected a count >= 0, got ", targets);
   }
 };
