@@ -7,6 +7,7 @@
 #include "common.hpp"
 #include "counts.hpp"
 #include "lifecycle.hpp"
+#include "tree_calls.hpp"
 
 namespace screwjet::python {
 
@@ -85,13 +86,19 @@ struct ScrewDerivatives {
   py::ssize_t batch;
   std::shared_ptr<DenseLayoutCache> layouts;
   py::object index_cache = py::none();
+  /// A tree target's: the tree joint of each path joint (index and dense() in tree numbers,
+  /// dof the tree's); nullptr on a chain.
+  std::shared_ptr<const std::vector<int>> tree_joints;
 
   std::int64_t entries() const { return internal::entryCount(active, order, frame); }
 
   py::object index() {
     if (index_cache.is_none()) {
       DerivativeIndex idx;
-      buildIndexTable(entries(), [&] { idx = derivativeIndex(frame, active, order); });
+      buildIndexTable(entries(), [&] {
+        idx = derivativeIndex(frame, active, order);
+        if (tree_joints) renameDerivativeIndex(idx, *tree_joints);
+      });
       py::array_t<std::int64_t> out =
           emptyIndexArray({py::ssize_t(idx.rows()), py::ssize_t(idx.cols())});
       std::copy(idx.data(), idx.data() + idx.size(), out.mutable_data());
@@ -110,15 +117,19 @@ struct ScrewDerivatives {
     const double* src = values.data();
     double* dst = out.mutable_data();
     const py::ssize_t count = batch >= 0 ? batch : 1;
-    const auto layout = layouts->get(frame, order, body);
+    const auto layout = tree_joints ? nullptr : layouts->get(frame, order, body);
     // A poll (Ctrl-C) about every 2 MB written; a large tensor polls within writeDense too.
     const py::ssize_t poll_every =
         py::ssize_t(std::max<std::size_t>(1, (std::size_t(1) << 18) / per));
     runInterruptible([&] {
       for (py::ssize_t b = 0; b < count; ++b) {
         if (b % poll_every == poll_every - 1) internal::pollCancel();
-        layouts->write(layout.get(), Eigen::Map<const Block6<double>>(src + 6 * m * b, 6, m), frame,
-                       order, body, dst + per * std::size_t(b));
+        const Eigen::Map<const Block6<double>> block(src + 6 * m * b, 6, m);
+        if (tree_joints) {
+          writeTreeDense(block, frame, *tree_joints, dof, order, dst + per * std::size_t(b));
+        } else {
+          layouts->write(layout.get(), block, frame, order, body, dst + per * std::size_t(b));
+        }
       }
     });
     return out;
@@ -126,23 +137,96 @@ struct ScrewDerivatives {
 };
 
 py::tuple screwDerivativesState(const ScrewDerivatives& d) {
-  return py::make_tuple(1, d.values, d.order, frameName(d.frame), d.dof,
-                        d.body < 0 ? py::object(py::none()) : py::object(py::int_(d.body)));
+  const py::object body = d.body < 0 ? py::object(py::none()) : py::object(py::int_(d.body));
+  py::tuple state = py::make_tuple(1, d.values, d.order, frameName(d.frame), d.dof, body);
+  if (!d.tree_joints) return state;
+  py::tuple joints(d.tree_joints->size());
+  for (std::size_t k = 0; k < d.tree_joints->size(); ++k) joints[k] = py::int_((*d.tree_joints)[k]);
+  return py::make_tuple(state[0], state[1], state[2], state[3], state[4], state[5], joints);
+}
+
+// A tree target's path joints in a pickled state: increasing tree joints in 0..dof-1, ending
+// at the target's body.
+std::shared_ptr<const std::vector<int>> stateTreeJoints(const py::handle& obj, int dof, int body) {
+  if (!py::isinstance<py::tuple>(obj) || py::len(obj) == 0) {
+    throw py::value_error("tree_joints: expected a non-empty tuple of joint numbers");
+  }
+  auto joints = std::make_shared<std::vector<int>>();
+  const py::tuple items(py::reinterpret_borrow<py::object>(obj));
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    joints->push_back(stateInt(items, k, "tree_joints", 0, dof - 1));
+    if (k > 0 && (*joints)[k] <= (*joints)[k - 1]) {
+      throw py::value_error("tree_joints: expected increasing joint numbers");
+    }
+  }
+  if (joints->back() != body) throw py::value_error("tree_joints: must end at the target body");
+  return joints;
 }
 
 ScrewDerivatives screwDerivativesFromState(const py::handle& state) {
   return rebuildFromState("ScrewDerivatives", [&] {
-    const py::tuple t = checkedState(state, 6);
+    // 7 items: a tree target's (its path joints last).
+    const bool tree = py::isinstance<py::tuple>(state) && py::len(state) == 7;
+    const py::tuple t = checkedState(state, tree ? 7 : 6);
     const int order = stateInt(t, 2, "order", 1, kMaxOrder);
     const Frame frame = parseFrame(t[3]);
     const int dof = stateInt(t, 4, "dof", 1, std::numeric_limits<int>::max());
     const int body = t[5].is_none() ? -1 : stateInt(t, 5, "body", 0, dof - 1);
-    const int active = body < 0 ? dof : body + 1;
+    const auto joints = tree ? stateTreeJoints(t[6], dof, body) : nullptr;
+    const int active = joints ? int(joints->size()) : body < 0 ? dof : body + 1;
     const auto m = py::ssize_t(internal::entryCount(active, order, frame));
     auto [values, batch] = stateArray(t[1], {6, m}, "values");
-    return ScrewDerivatives{values, order, dof,   active,
-                            body,   frame, batch, std::make_shared<DenseLayoutCache>(dof)};
+    ScrewDerivatives d{values, order, dof,   active,
+                       body,   frame, batch, std::make_shared<DenseLayoutCache>(dof)};
+    d.tree_joints = joints;
+    return d;
   });
+}
+
+// screw_derivatives of tree targets: the path chain's, its index and dense() in tree numbers.
+py::object treeScrewDerivatives(const PyTree& tree, const py::object& q_obj,
+                                const py::object& order, const py::object& frame,
+                                const py::object& body, const py::object& threads) {
+  const TreeTargets targets = treeTargets(tree, body);
+  const Configurations q = asConfigurations(q_obj, tree.tree().dof());
+  const py::object call = coreFunction("screw_derivatives");
+  py::list results;
+  for (std::size_t t = 0; t < targets.targets.size(); ++t) {
+    const std::shared_ptr<const TreePathEntry>& path = targets.paths[t];
+    if (!path) {
+      throw py::value_error("body: the target is a frame fixed on the ground; no joint moves "
+                            "it, so all its derivatives are zero");
+    }
+    py::object result =
+        call(path->chain, pathConfigurations(q, path->joints), order, frame, py::none(), threads);
+    ScrewDerivatives& d = result.cast<ScrewDerivatives&>();
+    d.dof = tree.tree().dof();
+    d.body = targets.targets[t].body;
+    d.tree_joints = std::shared_ptr<const std::vector<int>>(path, &path->joints);
+    results.append(result);
+  }
+  return targets.several ? py::object(results) : py::object(results[0]);
+}
+
+// jacobian_derivative of tree targets: the dense tree tensor of treeScrewDerivatives.
+py::object treeJacobianDerivative(const PyTree& tree, const py::object& q_obj,
+                                  const py::object& order, const py::object& frame,
+                                  const py::object& body, const py::object& max_bytes,
+                                  const py::object& threads, const py::object& out_obj) {
+  const py::object found = treeScrewDerivatives(tree, q_obj, order, frame, body, threads);
+  const bool several = py::isinstance<py::list>(found);
+  std::vector<py::object> dense;
+  for (const py::handle d : several ? py::list(found) : py::list(py::make_tuple(found))) {
+    dense.push_back(d.cast<ScrewDerivatives&>().dense(max_bytes));
+  }
+  const py::array_t<double> result = stackTargets(dense, several).cast<py::array_t<double>>();
+  if (out_obj.is_none()) return result;
+  const std::vector<py::ssize_t> shape(result.shape(), result.shape() + result.ndim());
+  const Configurations q = asConfigurations(q_obj, tree.tree().dof());
+  py::array_t<double> out =
+      outputArray(out_obj, shape, q.array, std::numeric_limits<std::size_t>::max());
+  std::copy(result.data(), result.data() + result.size(), out.mutable_data());
+  return out;
 }
 
 }  // namespace
@@ -193,7 +277,10 @@ pattern. Its size is checked first: above max_bytes (default screwjet.get_memory
   m.def(
       "screw_derivatives",
       [](const py::object& chain_arg, const py::object& q_obj, const py::object& order_arg,
-         const py::object& frame_obj, const py::object& body_obj, const py::object& threads_arg) {
+         const py::object& frame_obj, const py::object& body_obj,
+         const py::object& threads_arg) -> py::object {
+        if (const PyTree* tree = treeArgument(chain_arg))
+          return treeScrewDerivatives(*tree, q_obj, order_arg, frame_obj, body_obj, threads_arg);
         const PyChain& c = objectArgument<PyChain>(chain_arg, "chain", "a screwjet.Chain");
         const int order = parseOrder(order_arg, 1, kMaxOrder);
         const int num_threads = parseThreads(threads_arg);
@@ -220,7 +307,8 @@ pattern. Its size is checked first: above max_bytes (default screwjet.get_memory
         });
         requireFiniteResult(values, "screw_derivatives", {q.array});
         makeReadOnly(values);
-        return ScrewDerivatives{values, order, n, active, body, frame, q.batch, c.denseLayouts()};
+        return py::cast(
+            ScrewDerivatives{values, order, n, active, body, frame, q.batch, c.denseLayouts()});
       },
       py::arg("chain"), py::arg("q"), py::arg("order"), py::arg("frame") = "spatial",
       py::arg("body") = py::none(), py::arg("num_threads") = 1,
@@ -238,8 +326,11 @@ q : (n,) or (B, n) array
 order : int
     1..screwjet.MAX_ORDER.
 frame : {'spatial', 'body', 'hybrid'} or Frame
-body : int, optional
+body : int, str or list, optional
     Target body r (body and hybrid frames are those of body r; only joints 0..r count).
+    Tree (required): a frame (link) name, a body index or a list of them (a list of results):
+    values over the target's path joints, index in tree joint numbers (the path's canonical
+    order, each index renamed to its tree joint), dof and dense() the tree's.
 num_threads : int
     Worker threads for a batch.
 
@@ -259,7 +350,10 @@ ValueError
       "jacobian_derivative",
       [](const py::object& chain_arg, const py::object& q_obj, const py::object& order_arg,
          const py::object& frame_obj, const py::object& body_obj, const py::object& max_bytes,
-         const py::object& threads_arg, const py::object& out_obj) {
+         const py::object& threads_arg, const py::object& out_obj) -> py::object {
+        if (const PyTree* tree = treeArgument(chain_arg))
+          return treeJacobianDerivative(*tree, q_obj, order_arg, frame_obj, body_obj, max_bytes,
+                                        threads_arg, out_obj);
         const PyChain& c = objectArgument<PyChain>(chain_arg, "chain", "a screwjet.Chain");
         const int order = parseOrder(order_arg, 1, kMaxOrder);
         const int num_threads = parseThreads(threads_arg);
@@ -300,7 +394,9 @@ D[:, i, a_1, ..., a_v] = d^v X_i / dq_a1 ... dq_av. Order 1 is the kinematic Hes
 D[:, i, j] = d J[:, i] / dq_j. Raises ValueError above max_bytes (default: the memory limit).
 out: an array of exactly that shape (writeable, C-contiguous float64, not overlapping q) to
 write D into and return instead of a new one; max_bytes does not apply to it. Reusing it
-across calls spares the page faults of a fresh large array.)doc");
+across calls spares the page faults of a fresh large array.
+On a Tree, body= (required) is a link name, a body index or a list of them (a leading axis
+per target); the axes are the tree's joints, zero off the target's path.)doc");
 
   m.def(
       "entry_count",

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // fk, body_poses, jacobian: single q (n,) or batches (B, n), GIL released.
 #include "common.hpp"
+#include "tree_calls.hpp"
 
 namespace screwjet::python {
 
@@ -17,13 +18,17 @@ std::vector<py::ssize_t> batchShape(const Configurations& q, std::vector<py::ssi
 void exposeKinematics(py::module_& m) {
   m.def(
       "fk",
-      [](const py::object& chain_arg, const py::object& q_obj, const py::object& threads_arg) {
+      [](const py::object& chain_arg, const py::object& q_obj, const py::object& threads_arg,
+         const py::object& body_obj) -> py::object {
+        if (const PyTree* tree = treeArgument(chain_arg))
+          return treeFk(*tree, q_obj, threads_arg, body_obj);
         const PyChain& c = objectArgument<PyChain>(chain_arg, "chain", "a screwjet.Chain");
         const int num_threads = parseThreads(threads_arg);
         const Configurations q = asConfigurations(q_obj, c.chain().dof());
+        const int body = parseBody(body_obj, c.chain().dof());
         py::array_t<double> out = emptyArray(batchShape(q, {4, 4}));
         double* o = out.mutable_data();
-        runBatch(c, Frame::Spatial, 0, -1, q.count(), num_threads,
+        runBatch(c, Frame::Spatial, 0, body, q.count(), num_threads,
                  [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
                    for (py::ssize_t b = b0; b < b1; ++b) {
                      internal::jointPosesKernel<double>(
@@ -34,23 +39,29 @@ void exposeKinematics(py::module_& m) {
         requireFiniteResult(out, "fk", {q.array});
         return out;
       },
-      py::arg("chain"), py::arg("q"), py::arg("num_threads") = 1,
-      R"doc(Tip pose f(q).
+      py::arg("chain"), py::arg("q"), py::arg("num_threads") = 1, py::arg("body") = py::none(),
+      R"doc(Tip pose f(q), or the pose of a target body.
 
 Parameters
 ----------
-chain : Chain
+chain : Chain or Tree
 q : (n,) or (B, n) array
 num_threads : int
     Worker threads for a batch (each with its own workspace; the GIL is released).
+body : int, str or list, optional
+    Chain: body r (0-based) instead of the tip. Tree (required): a frame (link) name, a body
+    index, or a list of them (the result gets a leading axis per target).
 
 Returns
 -------
-(4, 4) or (B, 4, 4) array (new).)doc");
+(4, 4) or (B, 4, 4) array (new); (T, ...) for T targets.)doc");
 
   m.def(
       "body_poses",
-      [](const py::object& chain_arg, const py::object& q_obj, const py::object& threads_arg) {
+      [](const py::object& chain_arg, const py::object& q_obj,
+         const py::object& threads_arg) -> py::object {
+        if (const PyTree* tree = treeArgument(chain_arg))
+          return treeBodyPoses(*tree, q_obj, threads_arg);
         const PyChain& c = objectArgument<PyChain>(chain_arg, "chain", "a screwjet.Chain");
         const int num_threads = parseThreads(threads_arg);
         const int n = c.chain().dof();
@@ -74,12 +85,14 @@ Returns
 
 Returns
 -------
-(n, 4, 4) or (B, n, 4, 4) array (new); [r] is the body moved by joint r.)doc");
+(n, 4, 4) or (B, n, 4, 4) array (new); [r] is the body moved by joint r (a Tree: every body).)doc");
 
   m.def(
       "jacobian",
       [](const py::object& chain_arg, const py::object& q_obj, const py::object& frame_obj,
-         const py::object& body_obj, const py::object& threads_arg) {
+         const py::object& body_obj, const py::object& threads_arg) -> py::object {
+        if (const PyTree* tree = treeArgument(chain_arg))
+          return treeJacobian(*tree, q_obj, frame_obj, body_obj, threads_arg);
         const PyChain& c = objectArgument<PyChain>(chain_arg, "chain", "a screwjet.Chain");
         const int num_threads = parseThreads(threads_arg);
         const int n = c.chain().dof();
@@ -112,8 +125,10 @@ frame : {'spatial', 'body', 'hybrid'} or Frame
     spatial: S_i = Ad(C_i) X_i (Pinocchio WORLD); body: Ad(F^-1) S_i in the target frame F
     (LOCAL); hybrid: (w_i, v_i + w_i x p), the target origin p with spatial axes
     (LOCAL_WORLD_ALIGNED). Pinocchio's names are accepted too.
-body : int, optional
+body : int, str or list, optional
     Target body r (0-based): only joints 0..r move it, columns i > r are zero. Default: the tip.
+    Tree (required): a frame (link) name, a body index or a list of them; columns off the
+    target's path are zero, and a list gives a leading axis per target.
 num_threads : int
 
 Returns

@@ -5,6 +5,7 @@
 
 namespace screwjet::python {
 void exposeMechanisms(py::module_& m);  // expose_mechanisms.cpp
+void exposeTree(py::module_& m);        // expose_tree.cpp
 }  // namespace screwjet::python
 
 #define SCREWJET_STRINGIFY(x) #x
@@ -25,6 +26,7 @@ Conventions: screws (w, v), angular first; frames 'spatial' | 'body' | 'hybrid'.
   exposeArgumentErrors(m);
   exposeCore(m);
   exposeChain(m);
+  exposeTree(m);
   exposeKinematics(m);
   exposeDerivatives(m);
   exposeTime(m);

@@ -8,7 +8,7 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArgumentTypeError', 'CPP_VERSION', 'Chain', 'DynamicModel', 'FkDerivatives', 'Frame', 'Inertia', 'MAX_ORDER', 'ScrewDerivatives', 'ad_matrix', 'adjoint_matrix', 'body_poses', 'coriolis_matrix', 'derivative_index', 'entry_count', 'exp_screw', 'fk', 'fk_derivatives', 'fk_taylor', 'forward_dynamics', 'get_memory_limit', 'gravity_torques', 'hat', 'inverse_dynamics', 'inverse_dynamics_derivatives', 'inverse_dynamics_time_derivatives', 'inverse_kinematics_derivatives', 'jacobian', 'jacobian_derivative', 'jacobian_time_derivatives', 'lie_bracket', 'mass_matrix', 'mass_matrix_derivatives', 'point_derivatives', 'screw_derivatives', 'screw_taylor', 'se3_inverse', 'sea_motor_trajectory', 'set_memory_limit', 'skew', 'twist_derivatives', 'vee']
+__all__: list[str] = ['ArgumentTypeError', 'CPP_VERSION', 'Chain', 'DynamicModel', 'FkDerivatives', 'Frame', 'Inertia', 'MAX_ORDER', 'ScrewDerivatives', 'Tree', 'ad_matrix', 'adjoint_matrix', 'body_poses', 'coriolis_matrix', 'derivative_index', 'entry_count', 'exp_screw', 'fk', 'fk_derivatives', 'fk_taylor', 'forward_dynamics', 'get_memory_limit', 'gravity_torques', 'hat', 'inverse_dynamics', 'inverse_dynamics_derivatives', 'inverse_dynamics_time_derivatives', 'inverse_kinematics_derivatives', 'jacobian', 'jacobian_derivative', 'jacobian_time_derivatives', 'lie_bracket', 'mass_matrix', 'mass_matrix_derivatives', 'point_derivatives', 'screw_derivatives', 'screw_taylor', 'se3_inverse', 'sea_motor_trajectory', 'set_memory_limit', 'skew', 'twist_derivatives', 'vee']
 class ArgumentTypeError(TypeError, ValueError):
     """
     An argument of the wrong type. A TypeError, and a ValueError too for callers that catch the ValueError earlier versions raised.
@@ -158,6 +158,123 @@ class Chain:
     def tip(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         Tip frame relative to the last body, (4, 4).
+        """
+class Tree:
+    """
+    An immutable kinematic tree of one-DOF joints on a fixed base.
+    
+    Joint r moves body r relative to body parents[r] (-1: the ground), with parents[r] < r: the
+    joints are numbered from the root outwards and q[r] is joint r's value (tree.joint_names
+    gives the order of q). Body r's pose is C_r = C_parent B_r exp(X_r q_r). Named frames (URDF
+    links, tools) sit on bodies. The serial Chain is the tree whose parents are r - 1.
+    
+    Every kinematic function takes a Tree with a target ``body=``: a frame (link) name, a body
+    index, or a list of them (one leading axis per target). A target's results are those of the
+    serial chain of its path (tree.chain(target)), placed in tree joint numbers.
+    
+    Build one with Tree.from_spatial or Tree.from_body.
+    """
+    @staticmethod
+    def from_body(parents: typing.Any, screws: typing.Any, offsets: typing.Any, kinds: typing.Any = None, joint_names: typing.Any = None, frames: typing.Any = None) -> Tree:
+        """
+        Tree from the body-fixed description.
+        
+        Parameters
+        ----------
+        parents : sequence of int
+            As in from_spatial.
+        screws : (6, n) array
+            X_r, the joint screw of joint r in body r's own frame.
+        offsets : (n, 4, 4) array
+            B_r, the pose of body r in its parent body's frame (the ground's) at q_r = 0.
+        kinds, joint_names, frames
+            As in from_spatial.
+        """
+    @staticmethod
+    def from_spatial(parents: typing.Any, screws: typing.Any, body_poses: typing.Any = None, kinds: typing.Any = None, joint_names: typing.Any = None, frames: typing.Any = None) -> Tree:
+        """
+        Tree from the spatial description.
+        
+        Parameters
+        ----------
+        parents : sequence of int
+            parents[r] in -1..r-1: the joint whose body carries joint r (-1: the ground).
+        screws : (6, n) array
+            Y_r, the joint screws (w, v) in the spatial frame at q = 0.
+        body_poses : (n, 4, 4) array, optional
+            A_r, the pose of body r at q = 0 (identity by default).
+        kinds : sequence of str, optional
+            'revolute' | 'prismatic' | 'helical' per joint (inferred from the screws by default).
+        joint_names : sequence of str, optional
+            n distinct names (default 'joint0', 'joint1', ...).
+        frames : sequence of (name, body, (4, 4) placement), optional
+            Named frames: the placement in body `body`'s frame (body -1: the ground).
+        """
+    def __getstate__(self) -> tuple:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
+        """
+        Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    def chain(self, tip: typing.Any, base: typing.Any = None) -> Chain:
+        """
+        The serial Chain along the path from `base` to `tip`.
+        
+        Parameters
+        ----------
+        tip : str or int
+            A frame (link) name or a body index; the chain's tip frame.
+        base : str or int, optional
+            A frame or body on tip's path; the chain's base frame. Default: the ground (the root).
+        
+        Returns
+        -------
+        Chain
+            Joint k is tree joint support(tip body)[k] after the base's body; its q is
+            q[tree.support(...)] on those joints.
+        """
+    def support(self, body: typing.Any) -> tuple:
+        """
+        The joints that move body `body`, root first (increasing): its path's joints.
+        """
+    @property
+    def dof(self) -> int:
+        """
+        Number of joints n (len(q)).
+        """
+    @property
+    def frame_bodies(self) -> tuple:
+        """
+        The body carrying each named frame (-1: the ground), in the order of link_names.
+        """
+    @property
+    def joint_names(self) -> tuple:
+        """
+        The joint names in the order of q.
+        """
+    @property
+    def kinds(self) -> tuple:
+        """
+        Joint kinds, 'revolute' | 'prismatic' | 'helical', one per joint.
+        """
+    @property
+    def leaves(self) -> tuple:
+        """
+        The joints without children: the ends of the branches (end effectors).
+        """
+    @property
+    def link_names(self) -> tuple:
+        """
+        The names of the named frames (links), the str targets of body=.
+        """
+    @property
+    def parents(self) -> tuple:
+        """
+        parents[r]: the joint whose body carries joint r (-1: the ground).
         """
 class ScrewDerivatives:
     """
@@ -402,13 +519,13 @@ def adjoint_matrix(T: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy
     """
     Ad(C) = [[R, 0], [skew(p) R, R]] of a rigid 4x4 pose: hat(Ad(C) X) = C hat(X) C^-1.
     """
-def body_poses(chain: typing.Any, q: typing.Any, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
+def body_poses(chain: typing.Any, q: typing.Any, num_threads: typing.Any = 1) -> typing.Any:
     """
     Poses C_r(q) of every body.
     
     Returns
     -------
-    (n, 4, 4) or (B, n, 4, 4) array (new); [r] is the body moved by joint r.
+    (n, 4, 4) or (B, n, 4, 4) array (new); [r] is the body moved by joint r (a Tree: every body).
     """
 def coriolis_matrix(model: typing.Any, q: typing.Any, qd: typing.Any, form: typing.Any = 'lie', num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -446,20 +563,23 @@ def exp_screw(X: typing.Any, t: typing.Any) -> typing.Annotated[numpy.typing.NDA
     exp(hat(X) t) in closed form for a joint screw X: unit w (revolute, helical: Rodrigues)
     or w = 0 and unit v (prismatic: translation v t). Returns (4, 4).
     """
-def fk(chain: typing.Any, q: typing.Any, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
+def fk(chain: typing.Any, q: typing.Any, num_threads: typing.Any = 1, body: typing.Any = None) -> typing.Any:
     """
-    Tip pose f(q).
+    Tip pose f(q), or the pose of a target body.
     
     Parameters
     ----------
-    chain : Chain
+    chain : Chain or Tree
     q : (n,) or (B, n) array
     num_threads : int
         Worker threads for a batch (each with its own workspace; the GIL is released).
+    body : int, str or list, optional
+        Chain: body r (0-based) instead of the tip. Tree (required): a frame (link) name, a body
+        index, or a list of them (the result gets a leading axis per target).
     
     Returns
     -------
-    (4, 4) or (B, 4, 4) array (new).
+    (4, 4) or (B, 4, 4) array (new); (T, ...) for T targets.
     """
 def fk_derivatives(chain: typing.Any, q: typing.Any, order: typing.Any, body: typing.Any = None, num_threads: typing.Any = 1) -> FkDerivatives:
     """
@@ -609,7 +729,7 @@ def inverse_kinematics_derivatives(chain: typing.Any, q: typing.Any, twists: typ
     -------
     (K, n) array: row m - 1 is q^(m), i.e. q', q'', ..., q^(K).
     """
-def jacobian(chain: typing.Any, q: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
+def jacobian(chain: typing.Any, q: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, num_threads: typing.Any = 1) -> typing.Any:
     """
     The joint screws at q: the columns of the Jacobian of the target frame (MATH.md §3).
     
@@ -621,15 +741,17 @@ def jacobian(chain: typing.Any, q: typing.Any, frame: typing.Any = 'spatial', bo
         spatial: S_i = Ad(C_i) X_i (Pinocchio WORLD); body: Ad(F^-1) S_i in the target frame F
         (LOCAL); hybrid: (w_i, v_i + w_i x p), the target origin p with spatial axes
         (LOCAL_WORLD_ALIGNED). Pinocchio's names are accepted too.
-    body : int, optional
+    body : int, str or list, optional
         Target body r (0-based): only joints 0..r move it, columns i > r are zero. Default: the tip.
+        Tree (required): a frame (link) name, a body index or a list of them; columns off the
+        target's path are zero, and a list gives a leading axis per target.
     num_threads : int
     
     Returns
     -------
     (6, n) or (B, 6, n) array (new), rows (w, v): the twist of the target is J @ q'.
     """
-def jacobian_derivative(chain: typing.Any, q: typing.Any, order: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, max_bytes: typing.Any = None, num_threads: typing.Any = 1, out: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
+def jacobian_derivative(chain: typing.Any, q: typing.Any, order: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, max_bytes: typing.Any = None, num_threads: typing.Any = 1, out: typing.Any = None) -> typing.Any:
     """
     Dense derivative of the Jacobian: screw_derivatives(...).dense() in one call.
     
@@ -639,6 +761,8 @@ def jacobian_derivative(chain: typing.Any, q: typing.Any, order: typing.Any, fra
     out: an array of exactly that shape (writeable, C-contiguous float64, not overlapping q) to
     write D into and return instead of a new one; max_bytes does not apply to it. Reusing it
     across calls spares the page faults of a fresh large array.
+    On a Tree, body= (required) is a link name, a body index or a list of them (a leading axis
+    per target); the axes are the tree's joints, zero off the target's path.
     """
 def jacobian_time_derivatives(chain: typing.Any, qs: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -726,7 +850,7 @@ def point_derivatives(chain: typing.Any, qs: typing.Any, point: typing.Any = Non
     x^(m+1) = v^(m) + sum_j C(m, j) w^(m-j) x x^(j) with V^s = (w, v) (MATH.md §6); they
     differ from the linear parts of the spatial and body twist derivatives.
     """
-def screw_derivatives(chain: typing.Any, q: typing.Any, order: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, num_threads: typing.Any = 1) -> ScrewDerivatives:
+def screw_derivatives(chain: typing.Any, q: typing.Any, order: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, num_threads: typing.Any = 1) -> typing.Any:
     """
     Partial derivatives of order `order` of the joint screws at q, compact (MATH.md §4).
     
@@ -742,8 +866,11 @@ def screw_derivatives(chain: typing.Any, q: typing.Any, order: typing.Any, frame
     order : int
         1..screwjet.MAX_ORDER.
     frame : {'spatial', 'body', 'hybrid'} or Frame
-    body : int, optional
+    body : int, str or list, optional
         Target body r (body and hybrid frames are those of body r; only joints 0..r count).
+        Tree (required): a frame (link) name, a body index or a list of them (a list of results):
+        values over the target's path joints, index in tree joint numbers (the path's canonical
+        order, each index renamed to its tree joint), dof and dense() the tree's.
     num_threads : int
         Worker threads for a batch.
     

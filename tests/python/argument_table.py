@@ -22,6 +22,8 @@ X = np.array([0, 0, 1, 0.5, 0, 0], dtype=float)
 INERTIA = MODEL.inertias[0]
 SCREW_DERIVATIVES = sj.screw_derivatives(CHAIN, Q, 2)
 FK_DERIVATIVES = sj.fk_derivatives(CHAIN, Q, 2)
+TREE_SCREWS = np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1, 0], [0, 0, 1, 0, 1, 0]], float).T
+TREE = sj.Tree.from_spatial([-1, 0, 0], TREE_SCREWS, frames=[("hand", 1, np.eye(4))])
 
 
 def _valid():
@@ -160,6 +162,28 @@ def _valid_members():
                 "kinds": CHAIN.kinds,
             },
         ),
+        "Tree.from_spatial": (
+            sj.Tree.from_spatial,
+            {
+                "parents": [-1, 0, 0],
+                "screws": TREE_SCREWS,
+                "body_poses": np.stack([POSE] * N),
+                "kinds": ["revolute"] * N,
+                "joint_names": ["a", "b", "c"],
+                "frames": [("hand", 1, POSE)],
+            },
+        ),
+        "Tree.from_body": (
+            sj.Tree.from_body,
+            {
+                "parents": [-1, 0, 0],
+                "screws": TREE_SCREWS,
+                "offsets": np.stack([POSE] * N),
+                "kinds": ["revolute"] * N,
+            },
+        ),
+        "Tree.support": (TREE.support, {"body": 2}),
+        "Tree.chain": (TREE.chain, {"tip": "hand", "base": 0}),
         "Chain.from_dh": (
             sj.Chain.from_dh,
             {

@@ -32,6 +32,7 @@ STRING_KINDS = ("mode", "task", "convention")
 STRING_SEQUENCE_KINDS = ("kinds", "joint_types")
 NOT_ARRAYS = {"chain", "model", "loop", "frame", "form", "inertias", *INT_KINDS, *REAL_KINDS}
 NOT_ARRAYS |= {*FLAG_KINDS, *STRING_KINDS, *STRING_SEQUENCE_KINDS}
+NOT_ARRAYS |= {"tip", "base", "frames", "joint_names"}  # Tree: link names and named frames
 
 
 def _args_of(kinds):
@@ -59,7 +60,9 @@ def _refused(name, arg, value, errors=(TypeError, ValueError)):
         warnings.simplefilter("error")  # a ComplexWarning would be a silent wrong value
         with pytest.raises(errors) as info:
             _call(name, **{arg: value})
-    assert f"{arg}:" in str(info.value), f"{name}({arg}={value!r}): {info.value}"
+    # the argument, or the entry at fault ("parents[0]: ...")
+    named = f"{arg}:" in str(info.value) or f"{arg}[" in str(info.value)
+    assert named, f"{name}({arg}={value!r}): {info.value}"
     return str(info.value)
 
 

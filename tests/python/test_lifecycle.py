@@ -41,7 +41,14 @@ def bare(name):
 
 
 def test_every_bound_class_is_covered():
-    assert BOUND == ["Chain", "DynamicModel", "FkDerivatives", "Inertia", "ScrewDerivatives"]
+    assert BOUND == [
+        "Chain",
+        "DynamicModel",
+        "FkDerivatives",
+        "Inertia",
+        "ScrewDerivatives",
+        "Tree",
+    ]
 
 
 DUNDERS = ("__repr__", "__len__", "__getstate__", "__reduce__")
@@ -58,10 +65,14 @@ def members(cls):
     return out
 
 
+# Methods with a required argument get a valid one (the refusal comes from self).
+REQUIRED_ARGUMENTS = {("Tree", "chain"): (0,), ("Tree", "support"): (0,)}
+
+
 def use(obj, member):
     value = getattr(obj, member)
     if callable(value):
-        value()
+        value(*REQUIRED_ARGUMENTS.get((type(obj).__name__, member), ()))
 
 
 @pytest.mark.parametrize("name", BOUND)
@@ -152,6 +163,7 @@ def test_setstate_twice_is_refused(name):
         "DynamicModel": model,
         "ScrewDerivatives": lambda: sj.screw_derivatives(chain(), Q, 2),
         "FkDerivatives": lambda: sj.fk_derivatives(chain(), Q, 2),
+        "Tree": lambda: sj.Tree.from_spatial([-1, 0, 0], Y),
     }[name]
     o = make()
     other = bare(name)

@@ -73,6 +73,24 @@ def model(chain=None):
     return sj.DynamicModel(chain, inertias, gravity=[0.0, -0.1, -9.81])
 
 
+def trees() -> list:
+    """A tree from each factory: two branches on a root joint, frames on a body and the ground."""
+    Y = np.array(
+        [[0, 0, 1, 0, 0, 0], [0, 1, 0, -0.3, 0, 0.1], [1, 0, 0, 0, 0.2, 0], [0, 0, 0, 0, 0, 1]],
+        float,
+    ).T
+    hand = np.eye(4)
+    hand[:3, 3] = (0.1, -0.0, 0.2)
+    frames = [("hand", 1, hand), ("world", -1, np.eye(4))]
+    spatial = sj.Tree.from_spatial([-1, 0, 0, 2], Y, kinds=None, frames=frames)
+    offsets = np.stack([np.eye(4)] * 4)
+    offsets[3, :3, 3] = (0.0, 0.5, 0.0)
+    body = sj.Tree.from_body(
+        [-1, -1, 1, 1], Y, offsets, kinds=["R", "R", "R", "P"], joint_names=list("abcd")
+    )
+    return [spatial, body]
+
+
 def catalogue() -> dict[str, list]:
     """Instances of every class, several ways each."""
     rng = np.random.default_rng(7)
@@ -83,6 +101,7 @@ def catalogue() -> dict[str, list]:
     mobility = sj.local_mobility(sj.models.bennett(), np.zeros(4))
     return {
         "Chain": chains,
+        "Tree": trees(),
         "Inertia": [sj.Inertia(2.5, [0.0, -0.0, 0.1], np.diag([0.1, 0.2, 0.25]))],
         "DynamicModel": [model(), model(sj.models.panda())],
         "ScrewDerivatives": [
@@ -90,6 +109,7 @@ def catalogue() -> dict[str, list]:
             sj.screw_derivatives(c, rng.normal(size=(4, 3)), 3, "body"),
             sj.screw_derivatives(c, Q3, 2, "hybrid", body=1),
             sj.screw_derivatives(c, np.zeros((0, 3)), 1, "spatial"),
+            sj.screw_derivatives(trees()[0], rng.normal(size=(2, 4)), 2, "hybrid", body="hand"),
         ],
         "FkDerivatives": [
             sj.fk_derivatives(c, Q3, 2),
@@ -204,6 +224,17 @@ def calls(obj) -> dict[str, object]:
             out[f"d_{frame}"] = (d.values, d.dense())
             out[f"jd_{frame}"] = sj.jacobian_derivative(obj, q[0], 1, frame)
         out["fkd"] = sj.fk_derivatives(obj, q, 2).dense()
+        return out
+    if isinstance(obj, sj.Tree):
+        n = obj.dof
+        q = rng.normal(size=(3, n))
+        out = {
+            p: getattr(obj, p) for p in ("dof", "joint_names", "link_names", "parents", "leaves")
+        }
+        out |= {"repr": repr(obj), "poses": sj.body_poses(obj, q)}
+        out["jacobian"] = sj.jacobian(obj, q, "hybrid", body=list(obj.leaves))
+        d = sj.screw_derivatives(obj, q, 2, "body", body=obj.leaves[-1])
+        out["d"] = (d.values, d.index, d.dense())
         return out
     if isinstance(obj, sj.Inertia):
         return {"mass": obj.mass, "com": obj.com, "inertia": obj.inertia, "M": obj.matrix()}
@@ -338,7 +369,7 @@ def test_spawned_process_computes_the_same_bits():
 # ---------------------------------------------------------------------------------------
 
 GARBAGE = [None, True, 2**70, -1, 0.5, "x", (), np.zeros(0), np.full((6, 3), np.nan), [[1]]]
-BOUND = ["Chain", "Inertia", "DynamicModel", "ScrewDerivatives", "FkDerivatives"]
+BOUND = ["Chain", "Tree", "Inertia", "DynamicModel", "ScrewDerivatives", "FkDerivatives"]
 
 
 def fresh(name):

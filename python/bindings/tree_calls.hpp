@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The kinematic functions on a screwjet.Tree: body= resolved into target paths (cached path
+// chains), each run through the function's Chain form on the path's joint values, and the
+// results placed in tree joint numbers (path joint k = tree joint support(body)[k]).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "common.hpp"
+#include "tree_state.hpp"
+
+namespace screwjet::python {
+
+/// The bound Tree a function's first argument holds; nullptr when it is not a screwjet.Tree.
+const PyTree* treeArgument(const py::handle& obj);
+
+/// The targets body= names on a tree: a frame (link) name, a body index, or a list of them.
+struct TreeTargets {
+  std::vector<TreeTarget> targets;
+  std::vector<std::shared_ptr<const TreePathEntry>> paths;  ///< nullptr: a frame on the ground
+  bool several = false;  ///< body= was a list: the results get a leading axis per target
+};
+/// \throws ValueError naming an unknown link or a body out of range; a missing body= too.
+TreeTargets treeTargets(const PyTree& tree, const py::handle& body);
+
+/// q (n,) / (B, n) of the tree restricted to a path's joints: (m,) / (B, m).
+py::array_t<double> pathConfigurations(const Configurations& q, const std::vector<int>& joints);
+
+/// One result per target, or (several) the results stacked along a new leading axis.
+py::object stackTargets(const std::vector<py::object>& results, bool several);
+
+/// The function `name` of screwjet._core (the Chain form a tree call runs on a path).
+py::object coreFunction(const char* name);
+
+/// fk, body_poses and jacobian of a tree (expose_kinematics.cpp routes a Tree here).
+py::object treeFk(const PyTree& tree,
+                  const py::object& q,
+                  const py::object& threads,
+                  const py::object& body);
+py::object treeBodyPoses(const PyTree& tree, const py::object& q, const py::object& threads);
+py::object treeJacobian(const PyTree& tree,
+                        const py::object& q,
+                        const py::object& frame,
+                        const py::object& body,
+                        const py::object& threads);
+
+void exposeTree(py::module_& m);
+
+}  // namespace screwjet::python
