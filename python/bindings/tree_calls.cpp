@@ -160,8 +160,25 @@ py::object treeJacobian(const PyTree& tree,
   const TreeTargets targets = treeTargets(tree, body);
   const int n = tree.tree().dof();
   const Configurations q = asConfigurations(q_obj, n);
-  parseFrame(frame);  // a bad frame or num_threads is named even with ground targets only
+  const Frame parsed_frame = parseFrame(frame);
   parseThreads(threads);
+  if (q.batch < 0) {  // one configuration: every target from one whole-tree pass
+    const int count = int(targets.targets.size());
+    std::unique_ptr<TreeJacobiansData> w = tree.takeJacobians(count);
+    computeTreeJacobians(tree.tree(), *w, Eigen::Map<const Eigen::VectorXd>(q.row(0), n),
+                         targets.targets, parsed_frame);
+    std::vector<py::ssize_t> shape{6, n};
+    if (targets.several) shape.insert(shape.begin(), count);
+    py::array_t<double> out = emptyArray(shape);
+    for (int t = 0; t < count; ++t) {
+      Eigen::Map<Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor>>(
+          out.mutable_data() + 6 * n * t, 6, n) = w->jacobians[std::size_t(t)];
+    }
+    tree.returnJacobians(std::move(w));
+    requireFiniteResult(out, "jacobian", {q.array});
+    return out;
+  }
+  // A batch: each target's path chain (its batches and threads).
   const py::object jacobian = coreFunction("jacobian");
   std::vector<py::object> results;
   for (std::size_t t = 0; t < targets.targets.size(); ++t) {

@@ -102,6 +102,21 @@ std::shared_ptr<const TreePathEntry> PyTree::path(int frame, int body) const {
   return cache_->paths.emplace(key, entry).first->second;
 }
 
+std::unique_ptr<TreeJacobiansData> PyTree::takeJacobians(int targets) const {
+  {
+    std::lock_guard<std::mutex> lock(cache_->mutex);
+    if (cache_->jacobians && cache_->jacobians->targets() == targets) {
+      return std::move(cache_->jacobians);
+    }
+  }
+  return std::make_unique<TreeJacobiansData>(tree_, targets);
+}
+
+void PyTree::returnJacobians(std::unique_ptr<TreeJacobiansData> workspace) const {
+  std::lock_guard<std::mutex> lock(cache_->mutex);
+  cache_->jacobians = std::move(workspace);
+}
+
 TreeRecipe treeRecipe(bool spatial,
                       const py::handle& parents,
                       const py::handle& screws,

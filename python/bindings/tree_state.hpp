@@ -45,10 +45,16 @@ class PyTree {
   /// cached; needs the GIL (it may create a bound Chain). nullptr for a frame on the ground.
   std::shared_ptr<const TreePathEntry> path(int frame, int body) const;
 
+  /// A workspace of computeTreeJacobians for `targets` targets: the idle one if it fits, else
+  /// a new one; give it back with returnJacobians (one is kept, for the next call).
+  std::unique_ptr<TreeJacobiansData> takeJacobians(int targets) const;
+  void returnJacobians(std::unique_ptr<TreeJacobiansData> workspace) const;
+
  private:
   struct Cache {
     std::mutex mutex;
     std::map<std::pair<int, int>, std::shared_ptr<const TreePathEntry>> paths;
+    std::unique_ptr<TreeJacobiansData> jacobians;  // idle
   };
   Tree tree_;
   std::shared_ptr<const TreeRecipe> recipe_;

@@ -105,6 +105,13 @@ def test_jacobian_of_every_leaf_against_the_reference(seed, frame):
         expected = np.zeros((6, 8))
         expected[:, joints] = ref.joint_screws(Yp, home, q[joints], frame)
         np.testing.assert_allclose(got[t], expected, atol=1e-12)
+    # A batch (each target's path chain) agrees with the single calls (one whole-tree pass).
+    qs = rng.normal(size=(3, 8))
+    batch = sj.jacobian(tree, qs, frame, body=leaves, num_threads=2)
+    for b in range(3):
+        np.testing.assert_allclose(
+            batch[:, b], sj.jacobian(tree, qs[b], frame, body=leaves), atol=1e-13
+        )
     # body: the derivative of the pose (finite differences), zero off the path
     J = sj.jacobian(tree, q, "body", body="hand")
     F = pose_of(Y, A, parents, q, 7, sj_frame_placement(tree, Y, A, parents, q))
