@@ -199,4 +199,38 @@ py::object treeJacobian(const PyTree& tree,
   return stackTargets(results, targets.several);
 }
 
+py::object treeMotionCall(
+    const PyTree& tree,
+    const py::object& qs_obj,
+    int min_rows,
+    int max_rows,
+    const char* what,
+    const py::object& body,
+    bool scatter,
+    const std::function<py::object(const py::object&, const py::object&)>& call) {
+  const TreeTargets targets = treeTargets(tree, body);
+  const int n = tree.tree().dof();
+  const Motion qs = asMotion(qs_obj, n, min_rows, max_rows, what);
+  const py::ssize_t rows = qs.count() * qs.rows;
+  std::vector<py::object> results;
+  for (std::size_t t = 0; t < targets.targets.size(); ++t) {
+    const auto& path = targets.paths[t];
+    if (!path) {
+      throw py::value_error("body: the target is a frame fixed on the ground; no joint moves it");
+    }
+    const py::ssize_t m = py::ssize_t(path->joints.size());
+    std::vector<py::ssize_t> shape{qs.rows, m};
+    if (qs.batch >= 0) shape.insert(shape.begin(), qs.batch);
+    py::array_t<double> qp = emptyArray(shape);
+    for (py::ssize_t row = 0; row < rows; ++row) {
+      for (py::ssize_t k = 0; k < m; ++k)
+        qp.mutable_data()[row * m + k] = qs.array.data()[row * n + path->joints[std::size_t(k)]];
+    }
+    py::object result = call(path->chain, qp);
+    if (scatter) result = scatterColumns(result.cast<py::array_t<double>>(), path->joints, n);
+    results.push_back(result);
+  }
+  return stackTargets(results, targets.several);
+}
+
 }  // namespace screwjet::python

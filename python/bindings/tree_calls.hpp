@@ -4,6 +4,7 @@
 // results placed in tree joint numbers (path joint k = tree joint support(body)[k]).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -44,6 +45,19 @@ py::object treeJacobian(const PyTree& tree,
                         const py::object& frame,
                         const py::object& body,
                         const py::object& threads);
+
+/// A function of joint motions qs ((R, n) / (B, R, n), min_rows..max_rows rows) on tree
+/// targets: call(path chain, qs on the path's joints) per target, the result's last axis
+/// scattered to tree joints when `scatter` (Jacobian-shaped results), stacked for several.
+py::object treeMotionCall(
+    const PyTree& tree,
+    const py::object& qs,
+    int min_rows,
+    int max_rows,
+    const char* what,
+    const py::object& body,
+    bool scatter,
+    const std::function<py::object(const py::object&, const py::object&)>& call);
 
 void exposeTree(py::module_& m);
 

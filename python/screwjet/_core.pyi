@@ -764,7 +764,7 @@ def jacobian_derivative(chain: typing.Any, q: typing.Any, order: typing.Any, fra
     On a Tree, body= (required) is a link name, a body index or a list of them (a leading axis
     per target); the axes are the tree's joints, zero off the target's path.
     """
-def jacobian_time_derivatives(chain: typing.Any, qs: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
+def jacobian_time_derivatives(chain: typing.Any, qs: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, num_threads: typing.Any = 1) -> typing.Any:
     """
     Time derivatives J, J', J'', ... of the target Jacobian along a joint motion.
     
@@ -828,7 +828,7 @@ def mass_matrix_derivatives(model: typing.Any, q: typing.Any, order: typing.Any 
     body-frame derivatives d_g J_{r,i} = [[[J_{r,i}, J_{r,g_1}], ...], J_{r,g_u}] (nonzero for
     i < g_1 <= ... <= g_u <= r; MATH.md §4). d_a M_ij = 0 unless min(a) > min(i, j).
     """
-def point_derivatives(chain: typing.Any, qs: typing.Any, point: typing.Any = None, body: typing.Any = None, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
+def point_derivatives(chain: typing.Any, qs: typing.Any, point: typing.Any = None, body: typing.Any = None, num_threads: typing.Any = 1) -> typing.Any:
     """
     Classical position, velocity, acceleration, jerk, ... of a point fixed on the target.
     
@@ -932,7 +932,7 @@ def skew(w: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64],
     """
     Skew matrix of a 3-vector: skew(w) @ x == cross(w, x). Returns (3, 3).
     """
-def twist_derivatives(chain: typing.Any, qs: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, all_bodies: typing.Any = False, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
+def twist_derivatives(chain: typing.Any, qs: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, all_bodies: typing.Any = False, num_threads: typing.Any = 1) -> typing.Any:
     """
     Twist, acceleration, jerk, jounce, ... of the target along a joint motion (MATH.md §6).
     

@@ -283,3 +283,33 @@ def test_bad_input_names_the_argument():
         sj.Tree.__new__(sj.Tree).__setstate__(
             (1, "spatial", (-1,), np.zeros((6, 1)), None, None, ("a",), ())
         )
+
+
+@pytest.mark.parametrize("frame", FRAMES)
+def test_time_derivatives_on_a_tree(frame):
+    """Along q(t) = q + q' t + q'' t^2 / 2: J' (central differences in t of the tree Jacobian),
+    the twist J q' and its derivative, the target point's velocity; zero columns off the path."""
+    tree, *_, rng = random_tree(12)
+    q, qd, qdd = rng.normal(size=(3, 8))
+
+    def J_at(t):
+        return sj.jacobian(tree, q + qd * t + qdd * t * t / 2, frame, body="hand")
+
+    h = 1e-4
+    Jd = (J_at(h) - J_at(-h)) / (2 * h)
+    got = sj.jacobian_time_derivatives(tree, np.array([q, qd]), frame, body="hand")
+    assert got.shape == (2, 6, 8)
+    np.testing.assert_allclose(got[0], J_at(0.0), atol=1e-12)
+    np.testing.assert_allclose(got[1], Jd, atol=1e-7)
+    twist = sj.twist_derivatives(tree, np.array([q, qd, qdd]), frame, body="hand")
+    np.testing.assert_allclose(twist[0], J_at(0.0) @ qd, atol=1e-12)
+    np.testing.assert_allclose(twist[1], Jd @ qd + J_at(0.0) @ qdd, atol=1e-6)
+    point = sj.point_derivatives(tree, np.array([q, qd]), body=["hand", 3])
+    assert point.shape == (2, 2, 3)  # (targets, k + 2 rows: position, velocity, 3)
+    np.testing.assert_allclose(point[0, 0], sj.fk(tree, q, body="hand")[:3, 3], atol=1e-12)
+    hybrid = sj.jacobian(tree, q, "hybrid", body="hand")
+    np.testing.assert_allclose(point[0, 1], hybrid[3:] @ qd, atol=1e-12)
+    with pytest.raises(ValueError, match="all_bodies: not on a Tree"):
+        sj.twist_derivatives(tree, np.array([q, qd]), body="hand", all_bodies=True)
+    with pytest.raises(ValueError, match="fixed on the ground"):
+        sj.twist_derivatives(tree, np.array([q, qd]), body="world")
