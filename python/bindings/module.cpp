@@ -9,6 +9,7 @@ void exposeMotionSpaces(py::module_& m);  // expose_motion_spaces.cpp
 void exposeSingularity(py::module_& m);   // expose_singularity.cpp
 void exposeMechanism(py::module_& m);     // expose_mechanism.cpp
 void exposeMechanismAnalysis(py::module_& m);  // expose_mechanism_analysis.cpp
+void exposeTree(py::module_& m);        // expose_tree.cpp
 }  // namespace screwjet::python
 
 #define SCREWJET_STRINGIFY(x) #x
@@ -29,6 +30,7 @@ Conventions: screws (w, v), angular first; frames 'spatial' | 'body' | 'hybrid'.
   exposeArgumentErrors(m);
   exposeCore(m);
   exposeChain(m);
+  exposeTree(m);
   exposeKinematics(m);
   exposeDerivatives(m);
   exposeTime(m);

@@ -26,6 +26,8 @@ WATT = sj.mechanism_models.watt_six_bar()
 MECHANISM = WATT.mechanism
 Q7 = np.zeros(7)
 MASS_DERIVATIVES = sj.mass_matrix_derivatives(MODEL, Q, 2, compact=True)
+TREE_SCREWS = np.array([[0, 0, 1, 0, 0, 0], [0, 0, 1, 0, -1, 0], [0, 0, 1, 0, 1, 0]], float).T
+TREE = sj.Tree.from_spatial([-1, 0, 0], TREE_SCREWS, frames=[("hand", 1, np.eye(4))])
 
 
 def _valid():
@@ -195,6 +197,28 @@ def _valid_members():
                 "kinds": CHAIN.kinds,
             },
         ),
+        "Tree.from_spatial": (
+            sj.Tree.from_spatial,
+            {
+                "parents": [-1, 0, 0],
+                "screws": TREE_SCREWS,
+                "body_poses": np.stack([POSE] * N),
+                "kinds": ["revolute"] * N,
+                "joint_names": ["a", "b", "c"],
+                "frames": [("hand", 1, POSE)],
+            },
+        ),
+        "Tree.from_body": (
+            sj.Tree.from_body,
+            {
+                "parents": [-1, 0, 0],
+                "screws": TREE_SCREWS,
+                "offsets": np.stack([POSE] * N),
+                "kinds": ["revolute"] * N,
+            },
+        ),
+        "Tree.support": (TREE.support, {"body": 2}),
+        "Tree.chain": (TREE.chain, {"tip": "hand", "base": 0}),
         "Chain.from_dh": (
             sj.Chain.from_dh,
             {

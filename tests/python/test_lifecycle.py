@@ -57,6 +57,7 @@ def test_every_bound_class_is_covered():
         "MotionSpace",
         "ScrewDerivatives",
         "SingularityEscape",
+        "Tree",
     ]
 
 
@@ -74,19 +75,21 @@ def members(cls):
     return out
 
 
-#: Arguments of the members that need some (the guard fires once the call dispatches).
-MEMBER_ARGUMENTS = {
-    "close": (np.zeros(7),),
-    "closure_residual": (np.zeros(7),),
-    "constraint_jacobian": (np.zeros(7),),
-    "path_to": (1,),
+# Members with a required argument get a valid one (the refusal comes from self).
+REQUIRED_ARGUMENTS = {
+    ("Tree", "chain"): (0,),
+    ("Tree", "support"): (0,),
+    ("Mechanism", "close"): (np.zeros(7),),
+    ("Mechanism", "closure_residual"): (np.zeros(7),),
+    ("Mechanism", "constraint_jacobian"): (np.zeros(7),),
+    ("Mechanism", "path_to"): (1,),
 }
 
 
 def use(obj, member):
     value = getattr(obj, member)
     if callable(value):
-        value(*MEMBER_ARGUMENTS.get(member, ()))
+        value(*REQUIRED_ARGUMENTS.get((type(obj).__name__, member), ()))
 
 
 @pytest.mark.parametrize("name", BOUND)
@@ -189,21 +192,23 @@ def test_setstate_twice_is_refused(name):
         "DynamicModel": model,
         "ScrewDerivatives": lambda: sj.screw_derivatives(chain(), Q, 2),
         "FkDerivatives": lambda: sj.fk_derivatives(chain(), Q, 2),
-        ")",
-        ").conditions[0]",
-        "ClosureDerivatives": lambda: sj.closure_derivatives(",
-        "CompatibilityCondition": lambda: sj.local_mobility(",
-        "LieClosure": lambda: sj.lie_closure(Y)",
-        "LocalMobility": lambda: sj.local_mobility(sj.models.bennett(), np.zeros(4))",
-        "Loop": sj.models.bennett",
-        "MassMatrixDerivatives": lambda: sj.mass_matrix_derivatives(model(), Q, 2, compact=True)",
-        "Mechanism": lambda: sj.mechanism_models.watt_six_bar().mechanism",
-        "MechanismSingularities": lambda: sj.classify_singularities(",
-        "MotionSpace": lambda: sj.motion_space(chain(), Q, 2)",
-        "SingularityEscape": lambda: sj.singularity_escape(chain(), Q)",
-        "sj.mechanism_models.watt_six_bar().mechanism, np.zeros(7), [1], 5",
-        "sj.mechanism_models.watt_six_bar().mechanism, np.zeros(7), [1], [[1.0]]",
-        "sj.models.bennett(), np.zeros(4)",
+        "Loop": sj.models.bennett,
+        "LocalMobility": lambda: sj.local_mobility(sj.models.bennett(), np.zeros(4)),
+        "CompatibilityCondition": lambda: sj.local_mobility(
+            sj.models.bennett(), np.zeros(4)
+        ).conditions[0],
+        "LieClosure": lambda: sj.lie_closure(Y),
+        "MotionSpace": lambda: sj.motion_space(chain(), Q, 2),
+        "SingularityEscape": lambda: sj.singularity_escape(chain(), Q),
+        "MassMatrixDerivatives": lambda: sj.mass_matrix_derivatives(model(), Q, 2, compact=True),
+        "Mechanism": lambda: sj.mechanism_models.watt_six_bar().mechanism,
+        "ClosureDerivatives": lambda: sj.closure_derivatives(
+            sj.mechanism_models.watt_six_bar().mechanism, np.zeros(7), [1], [[1.0]]
+        ),
+        "MechanismSingularities": lambda: sj.classify_singularities(
+            sj.mechanism_models.watt_six_bar().mechanism, np.zeros(7), [1], 5
+        ),
+        "Tree": lambda: sj.Tree.from_spatial([-1, 0, 0], Y),
     }[name]
     o = make()
     other = bare(name)
