@@ -283,13 +283,8 @@ pattern. Its size is checked first: above max_bytes (default screwjet.get_memory
                            });
         requireFiniteResult(values, "screw_derivatives", {q.array});
         makeReadOnly(values);
-<<<<<<< HEAD
-        return ScrewDerivatives{
-            values, order, n, active, body, frame, q.batch, mcols, c.denseExporters()};
-=======
-        return py::cast(
-            ScrewDerivatives{values, order, n, active, body, frame, q.batch, c.denseLayouts()});
->>>>>>> fix-treekin
+        return py::cast(ScrewDerivatives{
+            values, order, n, active, body, frame, q.batch, mcols, c.denseExporters()});
       },
       py::arg("chain"), py::arg("q"), py::arg("order"), py::arg("frame") = "spatial",
       py::arg("body") = py::none(), py::arg("num_threads") = 1,
