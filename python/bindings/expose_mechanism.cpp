@@ -25,6 +25,17 @@ int intIn(const py::handle& obj, const char* name, long long lo, long long hi) {
                       "an int in " + std::to_string(lo) + ".." + std::to_string(hi)));
 }
 
+// obj as a sequence (a 0-d array is not one: its len() fails), or ArgumentTypeError.
+py::sequence sequenceArgument(const py::handle& obj, const std::string& name,
+                              const char* expected) {
+  if (PyUnicode_Check(obj.ptr()) || !PySequence_Check(obj.ptr()) ||
+      PySequence_Size(obj.ptr()) < 0) {
+    PyErr_Clear();
+    throw ArgumentTypeError(name + ": expected " + expected + ", got " + describe(obj));
+  }
+  return py::reinterpret_borrow<py::sequence>(obj);
+}
+
 }  // namespace
 
 const PyMechanism& mechanismArgument(const py::handle& obj, const char* name) {
@@ -33,11 +44,7 @@ const PyMechanism& mechanismArgument(const py::handle& obj, const char* name) {
 
 std::vector<int> jointList(const py::handle& obj, int n, const char* name) {
   std::vector<int> out;
-  if (PyUnicode_Check(obj.ptr()) || !PySequence_Check(obj.ptr())) {
-    throw ArgumentTypeError(std::string(name) + ": expected a sequence of joint numbers, got "
-                            + describe(obj));
-  }
-  const py::sequence seq = py::reinterpret_borrow<py::sequence>(obj);
+  const py::sequence seq = sequenceArgument(obj, name, "a sequence of joint numbers");
   std::vector<bool> seen(std::size_t(n), false);
   for (std::size_t k = 0; k < seq.size(); ++k) {
     const std::string item = std::string(name) + ": entry " + std::to_string(k);
@@ -62,20 +69,16 @@ std::vector<bool> jointFlags(const py::handle& obj, int n, const char* name) {
 namespace {
 
 std::vector<std::pair<int, int>> jointPairs(const py::handle& obj) {
-  if (PyUnicode_Check(obj.ptr()) || !PySequence_Check(obj.ptr())) {
-    throw ArgumentTypeError("joints: expected a sequence of (body_a, body_b) pairs, got " +
-                            describe(obj));
-  }
-  const py::sequence seq = py::reinterpret_borrow<py::sequence>(obj);
+  const py::sequence seq = sequenceArgument(obj, "joints", "a sequence of (body_a, body_b) pairs");
   std::vector<std::pair<int, int>> out;
   for (std::size_t k = 0; k < seq.size(); ++k) {
     const std::string item = "joints: pair " + std::to_string(k);
     const py::object pair = seq[k];  // owned: indexing an array makes a new object
-    if (PyUnicode_Check(pair.ptr()) || !PySequence_Check(pair.ptr()) || py::len(pair) != 2) {
+    const py::sequence ab = sequenceArgument(pair, item, "a (body_a, body_b) pair of ints");
+    if (ab.size() != 2) {
       throw ArgumentTypeError(item + ": expected a (body_a, body_b) pair of ints, got " +
                               describe(pair));
     }
-    const py::sequence ab = py::reinterpret_borrow<py::sequence>(pair);
     const int a = intIn(ab[0], (item + ", first body").c_str(), 0, 1 << 24);
     const int b = intIn(ab[1], (item + ", second body").c_str(), 0, 1 << 24);
     out.emplace_back(a, b);

@@ -8,7 +8,7 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArgumentTypeError', 'CPP_VERSION', 'Chain', 'CompatibilityCondition', 'DynamicModel', 'FkDerivatives', 'Frame', 'Inertia', 'LieClosure', 'LocalMobility', 'Loop', 'MAX_ORDER', 'MotionSpace', 'ScrewDerivatives', 'SingularityEscape', 'ad_matrix', 'adjoint_matrix', 'body_poses', 'coriolis_matrix', 'derivative_index', 'entry_count', 'exp_screw', 'fk', 'fk_derivatives', 'fk_taylor', 'forward_dynamics', 'get_memory_limit', 'gravity_torques', 'hat', 'inverse_dynamics', 'inverse_dynamics_derivatives', 'inverse_dynamics_time_derivatives', 'inverse_kinematics_derivatives', 'jacobian', 'jacobian_derivative', 'jacobian_time_derivatives', 'lie_bracket', 'lie_closure', 'local_mobility', 'mass_matrix', 'mass_matrix_derivatives', 'motion_space', 'point_derivatives', 'screw_derivatives', 'screw_taylor', 'se3_inverse', 'sea_motor_trajectory', 'set_memory_limit', 'singularity_escape', 'skew', 'twist_derivatives', 'vee']
+__all__: list[str] = ['ArgumentTypeError', 'CPP_VERSION', 'Chain', 'ClosureDerivatives', 'CompatibilityCondition', 'DynamicModel', 'FkDerivatives', 'Frame', 'Inertia', 'LieClosure', 'LocalMobility', 'Loop', 'MAX_ORDER', 'MassMatrixDerivatives', 'Mechanism', 'MechanismSingularities', 'MotionSpace', 'ScrewDerivatives', 'SingularityEscape', 'Tree', 'ad_matrix', 'adjoint_matrix', 'body_poses', 'classify_singularities', 'closure_derivatives', 'coriolis_matrix', 'derivative_index', 'entry_count', 'exp_screw', 'fk', 'fk_derivatives', 'fk_taylor', 'forward_dynamics', 'get_memory_limit', 'gravity_torques', 'hat', 'inverse_dynamics', 'inverse_dynamics_derivatives', 'inverse_dynamics_time_derivatives', 'inverse_kinematics_derivatives', 'jacobian', 'jacobian_derivative', 'jacobian_time_derivatives', 'lie_bracket', 'lie_closure', 'local_mobility', 'mass_matrix', 'mass_matrix_derivatives', 'motion_space', 'point_derivatives', 'screw_derivatives', 'screw_taylor', 'se3_inverse', 'sea_motor_trajectory', 'set_memory_limit', 'singularity_escape', 'skew', 'twist_derivatives', 'vee']
 class ArgumentTypeError(TypeError, ValueError):
     """
     An argument of the wrong type. A TypeError, and a ValueError too for callers that catch the ValueError earlier versions raised.
@@ -159,6 +159,123 @@ class Chain:
         """
         Tip frame relative to the last body, (4, 4).
         """
+class Tree:
+    """
+    An immutable kinematic tree of one-DOF joints on a fixed base.
+    
+    Joint r moves body r relative to body parents[r] (-1: the ground), with parents[r] < r: the
+    joints are numbered from the root outwards and q[r] is joint r's value (tree.joint_names
+    gives the order of q). Body r's pose is C_r = C_parent B_r exp(X_r q_r). Named frames (URDF
+    links, tools) sit on bodies. The serial Chain is the tree whose parents are r - 1.
+    
+    Every kinematic function takes a Tree with a target ``body=``: a frame (link) name, a body
+    index, or a list of them (one leading axis per target). A target's results are those of the
+    serial chain of its path (tree.chain(target)), placed in tree joint numbers.
+    
+    Build one with Tree.from_spatial or Tree.from_body.
+    """
+    @staticmethod
+    def from_body(parents: typing.Any, screws: typing.Any, offsets: typing.Any, kinds: typing.Any = None, joint_names: typing.Any = None, frames: typing.Any = None) -> Tree:
+        """
+        Tree from the body-fixed description.
+        
+        Parameters
+        ----------
+        parents : sequence of int
+            As in from_spatial.
+        screws : (6, n) array
+            X_r, the joint screw of joint r in body r's own frame.
+        offsets : (n, 4, 4) array
+            B_r, the pose of body r in its parent body's frame (the ground's) at q_r = 0.
+        kinds, joint_names, frames
+            As in from_spatial.
+        """
+    @staticmethod
+    def from_spatial(parents: typing.Any, screws: typing.Any, body_poses: typing.Any = None, kinds: typing.Any = None, joint_names: typing.Any = None, frames: typing.Any = None) -> Tree:
+        """
+        Tree from the spatial description.
+        
+        Parameters
+        ----------
+        parents : sequence of int
+            parents[r] in -1..r-1: the joint whose body carries joint r (-1: the ground).
+        screws : (6, n) array
+            Y_r, the joint screws (w, v) in the spatial frame at q = 0.
+        body_poses : (n, 4, 4) array, optional
+            A_r, the pose of body r at q = 0 (identity by default).
+        kinds : sequence of str, optional
+            'revolute' | 'prismatic' | 'helical' per joint (inferred from the screws by default).
+        joint_names : sequence of str, optional
+            n distinct names (default 'joint0', 'joint1', ...).
+        frames : sequence of (name, body, (4, 4) placement), optional
+            Named frames: the placement in body `body`'s frame (body -1: the ground).
+        """
+    def __getstate__(self) -> tuple:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
+        """
+        Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    def chain(self, tip: typing.Any, base: typing.Any = None) -> Chain:
+        """
+        The serial Chain along the path from `base` to `tip`.
+        
+        Parameters
+        ----------
+        tip : str or int
+            A frame (link) name or a body index; the chain's tip frame.
+        base : str or int, optional
+            A frame or body on tip's path; the chain's base frame. Default: the ground (the root).
+        
+        Returns
+        -------
+        Chain
+            Joint k is tree joint support(tip body)[k] after the base's body; its q is
+            q[tree.support(...)] on those joints.
+        """
+    def support(self, body: typing.Any) -> tuple:
+        """
+        The joints that move body `body`, root first (increasing): its path's joints.
+        """
+    @property
+    def dof(self) -> int:
+        """
+        Number of joints n (len(q)).
+        """
+    @property
+    def frame_bodies(self) -> tuple:
+        """
+        The body carrying each named frame (-1: the ground), in the order of link_names.
+        """
+    @property
+    def joint_names(self) -> tuple:
+        """
+        The joint names in the order of q.
+        """
+    @property
+    def kinds(self) -> tuple:
+        """
+        Joint kinds, 'revolute' | 'prismatic' | 'helical', one per joint.
+        """
+    @property
+    def leaves(self) -> tuple:
+        """
+        The joints without children: the ends of the branches (end effectors).
+        """
+    @property
+    def link_names(self) -> tuple:
+        """
+        The names of the named frames (links), the str targets of body=.
+        """
+    @property
+    def parents(self) -> tuple:
+        """
+        parents[r]: the joint whose body carries joint r (-1: the ground).
+        """
 class ScrewDerivatives:
     """
     The distinct nonzero partial derivatives of one order (compact form).
@@ -222,24 +339,76 @@ class FkDerivatives:
     ----------
     values : (4, 4, m) array, or (B, 4, 4, m)
         [:, :, c] = d^v f / dq_b1 ... dq_bv for the row c = (b_1, ..., b_v) of `index`
-        (last row zero). MATH.md §5: hat(S_b1) hat(S_b2) ... hat(S_bv) f for sorted b.
+        (last row zero). MATH.md §5: hat(S_b1) hat(S_b2) ... hat(S_bv) f for sorted b. Read-only.
     index : (m, v) int64 array
-        Sorted multisets of joints (0-based), colex order; m = C(n + v - 1, v).
+        Sorted multisets of joints (0-based), colex order; m = C(r + v - 1, v) for the r joints
+        that move the target. Read-only.
+    order, dof
     dense() : the (4, 4, n, ..., n) tensor.
     """
     def __getstate__(self) -> tuple:
         ...
     def __len__(self) -> int:
-        ...
+        """
+        Number m of distinct entries.
+        """
     def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
         """
         Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
         """
+    def __repr__(self) -> str:
+        ...
     def __setstate__(self, arg0: typing.Any) -> None:
         ...
     def dense(self, max_bytes: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
         """
-        The dense (4, 4, n, ..., n) tensor (or (B, 4, 4, ...)), symmetric in the joint axes.
+        The dense tensor (or (B, ...)), symmetric in the joint axes; its size is checked against max_bytes (default: the memory limit) first. Returns a new array.
+        """
+    @property
+    def dof(self) -> int:
+        ...
+    @property
+    def index(self) -> numpy.typing.NDArray[numpy.int64]:
+        ...
+    @property
+    def order(self) -> int:
+        ...
+    @property
+    def values(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class MassMatrixDerivatives:
+    """
+    Distinct order-v partial derivatives of the mass matrix M(q).
+    
+    Attributes
+    ----------
+    values : (n, n, m) array, or (B, n, n, m)
+        [:, :, c] = d^v M / dq_b1 ... dq_bv for the row c = (b_1, ..., b_v) of `index`.
+        Read-only.
+    index : (m, v) int64 array
+        Sorted multisets of joints (0-based), colex order (as FkDerivatives.index);
+        m = C(n + v - 1, v). Read-only.
+    order, dof
+    dense() : the (n, n, n, ..., n) tensor D[i, j, a_1, ..., a_v] = d^v M_ij / dq_a1 ... dq_av,
+        what mass_matrix_derivatives(..., compact=False) returns.
+    """
+    def __getstate__(self) -> tuple:
+        ...
+    def __len__(self) -> int:
+        """
+        Number m of distinct entries.
+        """
+    def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
+        """
+        Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    def dense(self, max_bytes: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The dense tensor (or (B, ...)), symmetric in the joint axes; its size is checked against max_bytes (default: the memory limit) first. Returns a new array.
         """
     @property
     def dof(self) -> int:
@@ -260,8 +429,7 @@ class Inertia:
     Parameters
     ----------
     mass : float
-        m >= 0 (kg); 0 for a massless body (a URDF link without <inertial>),
-        with a zero inertia.
+        m > 0 (kg).
     com : (3,) array
         Centre of mass c in the body frame (m).
     inertia : (3, 3) array
@@ -272,8 +440,7 @@ class Inertia:
     Raises
     ------
     ValueError
-        For a negative mass, a mass 0 with a nonzero inertia, non-finite numbers or an inertia
-        that no rigid body has.
+        For a non-positive mass, non-finite numbers or an inertia that no rigid body has.
     
     Notes
     -----
@@ -833,6 +1000,206 @@ class LocalMobility:
         """
         The tolerance used.
         """
+class Mechanism:
+    """
+    One-DOF joints between bodies, with any number of closed loops (MATH.md §9).
+    
+    Joint i connects bodies ``joints[i] = (a, b)`` and moves body b relative to body a about
+    its spatial screw ``screws[:, i]`` (w, v), given at the reference configuration q = 0,
+    which closes every loop. Bodies are the integers the joints name; ``ground`` is fixed.
+    The loops are a cycle basis of the joint graph: a spanning tree grown breadth-first from
+    the ground leaves L = n - N + 1 joints, each closing one loop.
+    
+    Attributes
+    ----------
+    dof : int
+        n, the number of joints (the length of q).
+    bodies : int
+        N, the number of bodies, the ground included.
+    ground : int
+    joints : tuple of (int, int)
+    screws : (6, n) array
+        Read-only view.
+    loops : tuple of tuples of (joint, sign)
+        Each loop in traversal order; sign +1 when the loop runs from the joint's first body
+        to its second. Rows 6l..6l+5 of the constraint Jacobian are loop l's.
+    tree_joints : tuple of int
+        The joints of the spanning tree (the others close one loop each).
+    """
+    def __getstate__(self) -> tuple:
+        ...
+    def __init__(self, joints: typing.Any, screws: typing.Any, ground: typing.Any = 0, kinds: typing.Any = None) -> None:
+        """
+        A mechanism from its joints and their screws at a closed configuration.
+        
+        Parameters
+        ----------
+        joints : sequence of (int, int)
+            The two bodies of each joint (numbers >= 0, different).
+        screws : (6, n) array
+            Spatial joint screws (w, v) at q = 0.
+        ground : int
+        kinds : sequence of str, optional
+            "revolute", "prismatic" or "helical" per joint, checked against the screws.
+        
+        Raises
+        ------
+        ValueError
+            For a joint from a body to itself, a body not connected to the ground, screws of the
+            wrong shape or not joint screws, kinds that contradict them.
+        """
+    def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
+        """
+        Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    def close(self, q_guess: typing.Any, fixed: typing.Any = None, tol: typing.Any = 1e-12, max_iterations: typing.Any = 50) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        A configuration near q_guess that closes every loop, the joints in `fixed` held.
+        
+        Gauss-Newton on the free joints (each step the minimum-norm least-squares solution).
+        
+        Parameters
+        ----------
+        q_guess : (n,) array
+        fixed : sequence of int, optional
+            Joints held at their guessed values (the inputs of a parallel robot).
+        tol : float
+            Converged when every residual entry is within tol (rotation) and tol times the loops'
+            length scale (translation).
+        max_iterations : int
+        
+        Raises
+        ------
+        ValueError
+            When it does not converge (no closed configuration near q_guess with those joints
+            held), with the final residual.
+        """
+    def closure_residual(self, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (6 L,) array: rows 6l..6l+5 are log(f_l(q)), loop l's closing error as a twist
+        (w, v) in the ground frame (zero iff the loop closes).
+        """
+    def constraint_jacobian(self, q: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (6 L, n) array J: rows 6l..6l+5, column j = s_j S_j(q), the spatial screw of joint
+        j in loop l with its traversal sign (zero when j is not in loop l); J q' = 0 is the
+        first-order closure condition.
+        """
+    def path_to(self, body: typing.Any) -> tuple:
+        """
+        The spanning-tree path from the ground to `body`, as (joint, sign) pairs, ground first.
+        """
+    @property
+    def bodies(self) -> int:
+        ...
+    @property
+    def dof(self) -> int:
+        ...
+    @property
+    def ground(self) -> int:
+        ...
+    @property
+    def joints(self) -> tuple:
+        ...
+    @property
+    def loops(self) -> tuple:
+        ...
+    @property
+    def screws(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def tree_joints(self) -> tuple:
+        ...
+class ClosureDerivatives:
+    """
+    Every joint's time derivatives along a motion of a mechanism, and its output body's twists.
+    
+    Attributes
+    ----------
+    joints : (K, n) array
+        Row m - 1 is q^(m) of every joint (q', q'', ...), read-only.
+    body_twists : (K, 6) array
+        Row m - 1 is d^(m-1) V / dt^(m-1) of the output body's spatial twist V = (w, v): its
+        twist, acceleration, jerk, ... (zeros without a body), read-only.
+    """
+    def __getstate__(self) -> tuple[int, ..., ...]:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
+        """
+        Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    @property
+    def body_twists(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+    @property
+    def joints(self) -> numpy.typing.NDArray[numpy.float64]:
+        ...
+class MechanismSingularities:
+    """
+    The singularities of a mechanism at a configuration for a set of inputs (MATH.md §9).
+    
+    Attributes
+    ----------
+    rank : int
+        Rank of the stacked constraint Jacobian J (6 L x n).
+    passive_rank, passive_count : int
+        Rank of J_P (the passive joints' columns) and the number of passive joints.
+    configuration_space : bool
+        The mechanism's own motion is not regular here (a bifurcation, shaky or cone point).
+    forward : bool
+        Type II: with the inputs locked the mechanism is not held at first order
+        (passive_rank < passive_count); ``locked_mobility.dof`` says whether it really moves.
+    inverse : bool
+        Type I: a motion moves the inputs with the output body at rest.
+    mobility, locked_mobility : LocalMobility
+        The local mobility of the mechanism, and with its inputs locked.
+    findings : tuple of str
+    """
+    def __getstate__(self) -> tuple[int, ..., ..., ..., ..., ..., ..., ..., ..., ...]:
+        ...
+    def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:
+        """
+        Pickling support: rebuilt through __new__ and __setstate__ (every protocol).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    @property
+    def configuration_space(self) -> bool:
+        ...
+    @property
+    def findings(self) -> tuple:
+        ...
+    @property
+    def forward(self) -> bool:
+        ...
+    @property
+    def inverse(self) -> bool:
+        ...
+    @property
+    def locked_mobility(self) -> LocalMobility:
+        ...
+    @property
+    def mobility(self) -> LocalMobility:
+        ...
+    @property
+    def passive_count(self) -> int:
+        ...
+    @property
+    def passive_rank(self) -> int:
+        ...
+    @property
+    def rank(self) -> int:
+        ...
 def _quadric_cone(forms: typing.Any, tol: typing.Any) -> tuple[list, int, str]:
     """
     Private: the common zero set of quadratic forms a^T A_l a on R^m as a union of
@@ -847,13 +1214,67 @@ def adjoint_matrix(T: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy
     """
     Ad(C) = [[R, 0], [skew(p) R, R]] of a rigid 4x4 pose: hat(Ad(C) X) = C hat(X) C^-1.
     """
-def body_poses(chain: typing.Any, q: typing.Any, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
+def body_poses(chain: typing.Any, q: typing.Any, num_threads: typing.Any = 1) -> typing.Any:
     """
     Poses C_r(q) of every body.
     
     Returns
     -------
-    (n, 4, 4) or (B, n, 4, 4) array (new); [r] is the body moved by joint r.
+    (n, 4, 4) or (B, n, 4, 4) array (new); [r] is the body moved by joint r (a Tree: every body).
+    """
+def classify_singularities(mechanism: typing.Any, q: typing.Any, inputs: typing.Any, body: typing.Any, order: typing.Any = 3, tol: typing.Any = 1e-08, closure_tol: typing.Any = 1e-09) -> MechanismSingularities:
+    """
+    Configuration-space, forward (type II) and inverse (type I) singularities (MATH.md §9).
+    
+    Parameters
+    ----------
+    mechanism : Mechanism
+    q : (n,) array
+        A configuration that closes every loop.
+    inputs : sequence of int
+        The input (actuated) joints.
+    body : int
+        The output body (the platform).
+    order : int
+        Order of the local mobility analyses (the mechanism's, and with the inputs locked).
+    
+    Returns
+    -------
+    MechanismSingularities
+    """
+def closure_derivatives(mechanism: typing.Any, q: typing.Any, inputs: typing.Any = None, input_derivatives: typing.Any = None, *, body: typing.Any = None, inputs_from_output: typing.Any = None, tol: typing.Any = 1e-08, closure_tol: typing.Any = 1e-09) -> ClosureDerivatives:
+    """
+    Every joint's q', ..., q^(K) from the closure conditions of every order (MATH.md §9).
+    
+    J_P q_P^(k) = -J_I q_I^(k) - F_k(q', ..., q^(k-1)) per order, over the stacked loops.
+    
+    Parameters
+    ----------
+    mechanism : Mechanism
+    q : (n,) array
+        A configuration that closes every loop.
+    inputs : sequence of int
+        The input joints.
+    input_derivatives : (K, len(inputs)) array
+        Row m - 1 holds the inputs' q^(m) (velocities, accelerations, jerks, ...).
+    body : int, optional
+        The output body: its twist and their derivatives go to ``body_twists``.
+    inputs_from_output : (K, 6) array, optional
+        The inverse problem: the output body's spatial twist (w, v) and its derivatives
+        (row m - 1 = d^(m-1) V / dt^(m-1)); every joint's derivatives follow (needs body=).
+    tol, closure_tol : float
+    
+    Returns
+    -------
+    ClosureDerivatives
+    
+    Raises
+    ------
+    ValueError
+        At a forward (type II) singularity (the inputs do not determine the motion), for
+        input derivatives no motion has (dependent inputs); for inputs_from_output at an
+        inverse (type I) or configuration-space singularity, or an output motion the mechanism
+        cannot have; for a q that does not close a loop.
     """
 def coriolis_matrix(model: typing.Any, q: typing.Any, qd: typing.Any, form: typing.Any = 'lie', num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
     """
@@ -891,20 +1312,23 @@ def exp_screw(X: typing.Any, t: typing.Any) -> typing.Annotated[numpy.typing.NDA
     exp(hat(X) t) in closed form for a joint screw X: unit w (revolute, helical: Rodrigues)
     or w = 0 and unit v (prismatic: translation v t). Returns (4, 4).
     """
-def fk(chain: typing.Any, q: typing.Any, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
+def fk(chain: typing.Any, q: typing.Any, num_threads: typing.Any = 1, body: typing.Any = None) -> typing.Any:
     """
-    Tip pose f(q).
+    Tip pose f(q), or the pose of a target body.
     
     Parameters
     ----------
-    chain : Chain
+    chain : Chain or Tree
     q : (n,) or (B, n) array
     num_threads : int
         Worker threads for a batch (each with its own workspace; the GIL is released).
+    body : int, str or list, optional
+        Chain: body r (0-based) instead of the tip. Tree (required): a frame (link) name, a body
+        index, or a list of them (the result gets a leading axis per target).
     
     Returns
     -------
-    (4, 4) or (B, 4, 4) array (new).
+    (4, 4) or (B, 4, 4) array (new); (T, ...) for T targets.
     """
 def fk_derivatives(chain: typing.Any, q: typing.Any, order: typing.Any, body: typing.Any = None, num_threads: typing.Any = 1) -> FkDerivatives:
     """
@@ -1054,7 +1478,7 @@ def inverse_kinematics_derivatives(chain: typing.Any, q: typing.Any, twists: typ
     -------
     (K, n) array: row m - 1 is q^(m), i.e. q', q'', ..., q^(K).
     """
-def jacobian(chain: typing.Any, q: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
+def jacobian(chain: typing.Any, q: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, num_threads: typing.Any = 1) -> typing.Any:
     """
     The joint screws at q: the columns of the Jacobian of the target frame (MATH.md §3).
     
@@ -1066,15 +1490,17 @@ def jacobian(chain: typing.Any, q: typing.Any, frame: typing.Any = 'spatial', bo
         spatial: S_i = Ad(C_i) X_i (Pinocchio WORLD); body: Ad(F^-1) S_i in the target frame F
         (LOCAL); hybrid: (w_i, v_i + w_i x p), the target origin p with spatial axes
         (LOCAL_WORLD_ALIGNED). Pinocchio's names are accepted too.
-    body : int, optional
+    body : int, str or list, optional
         Target body r (0-based): only joints 0..r move it, columns i > r are zero. Default: the tip.
+        Tree (required): a frame (link) name, a body index or a list of them; columns off the
+        target's path are zero, and a list gives a leading axis per target.
     num_threads : int
     
     Returns
     -------
     (6, n) or (B, 6, n) array (new), rows (w, v): the twist of the target is J @ q'.
     """
-def jacobian_derivative(chain: typing.Any, q: typing.Any, order: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, max_bytes: typing.Any = None, num_threads: typing.Any = 1, out: typing.Any = None) -> numpy.typing.NDArray[numpy.float64]:
+def jacobian_derivative(chain: typing.Any, q: typing.Any, order: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, max_bytes: typing.Any = None, num_threads: typing.Any = 1, out: typing.Any = None) -> typing.Any:
     """
     Dense derivative of the Jacobian: screw_derivatives(...).dense() in one call.
     
@@ -1084,8 +1510,10 @@ def jacobian_derivative(chain: typing.Any, q: typing.Any, order: typing.Any, fra
     out: an array of exactly that shape (writeable, C-contiguous float64, not overlapping q) to
     write D into and return instead of a new one; max_bytes does not apply to it. Reusing it
     across calls spares the page faults of a fresh large array.
+    On a Tree, body= (required) is a link name, a body index or a list of them (a leading axis
+    per target); the axes are the tree's joints, zero off the target's path.
     """
-def jacobian_time_derivatives(chain: typing.Any, qs: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
+def jacobian_time_derivatives(chain: typing.Any, qs: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, num_threads: typing.Any = 1) -> typing.Any:
     """
     Time derivatives J, J', J'', ... of the target Jacobian along a joint motion.
     
@@ -1154,15 +1582,17 @@ def lie_closure(screws: typing.Any, tol: typing.Any = 1e-09) -> LieClosure:
       nonzero pitch);
     - d = 4: schoenflies (r_w = 1, the direction of its rotations); d = 6: se3.
     """
-def local_mobility(loop: typing.Any, q: typing.Any, order: typing.Any = 3, tol: typing.Any = 1e-08, closure_tol: typing.Any = 1e-09) -> LocalMobility:
+def local_mobility(loop: typing.Any, q: typing.Any, order: typing.Any = 3, tol: typing.Any = 1e-08, closure_tol: typing.Any = 1e-09, locked: typing.Any = None) -> LocalMobility:
     """
-    Higher-order local mobility of a single closed loop at q (MATH.md §7.2).
+    Higher-order local mobility of a closed loop or a mechanism at q (MATH.md §7.2, §9).
     
     Parameters
     ----------
-    loop : Loop
+    loop : Loop or Mechanism
+        A Mechanism is analysed on the stacked constraints of all its loops (J is 6 L x n).
     q : (n,) array
-        A closed configuration: fk(loop.chain, q) = I within ``closure_tol``.
+        A closed configuration: fk(loop.chain, q) = I within ``closure_tol`` (every loop's for a
+        Mechanism).
     order : int
         Highest order of the loop constraints to check, 1..screwjet.MAX_ORDER + 1 (default 3).
     tol : float
@@ -1173,6 +1603,10 @@ def local_mobility(loop: typing.Any, q: typing.Any, order: typing.Any = 3, tol: 
     closure_tol : float
         Rotation entries of fk(q) within closure_tol of I, translation within
         closure_tol * max(1, largest |v_i|).
+    locked : sequence of int, optional
+        Joints held still (their columns removed): with a parallel robot's inputs locked, is
+        the platform rigid, shaky or mobile? Every basis of the result keeps n rows (the
+        locked rows are zero).
     
     Returns
     -------
@@ -1249,15 +1683,17 @@ def mass_matrix_derivatives(model: typing.Any, q: typing.Any, order: typing.Any 
     order : int
         v in 1..screwjet.MAX_ORDER.
     compact : bool
-        False (default): the dense tensor. True: one (n, n) matrix per distinct multiset.
+        False (default): the dense tensor. True: a MassMatrixDerivatives, one (n, n) matrix per
+        distinct multiset.
     
     Returns
     -------
     dense: (n, n, n, ..., n) array (v trailing joint axes; or (B, ...)) with
     D[i, j, a_1, ..., a_v] = d^v M_ij / dq_a1 ... dq_av, symmetric in (i, j) and in the a's.
-    compact: a tuple (values, index): values (n, n, m) (or (B, n, n, m)), m = C(n + v - 1, v),
-    values[:, :, c] = d^v M / dq_b for the sorted multiset b = index[c]; index (m, v) int64,
-    the multisets in colex order (the order of fk_derivatives' index).
+    compact: MassMatrixDerivatives with read-only .values (n, n, m) (or (B, n, n, m)),
+    m = C(n + v - 1, v), and .index (m, v) int64: values[:, :, c] = d^v M / dq_b1 ... dq_bv for
+    the sorted multiset b = index[c], colex order (as FkDerivatives.index); .dense() is the dense
+    tensor.
     
     Notes
     -----
@@ -1306,7 +1742,7 @@ def motion_space(chain: typing.Any, q: typing.Any, order: typing.Any, tol: typin
     ad(S_0)^3 = -ad(S_0) for a unit revolute, so higher orders add nothing) against a
     closure of dimension 6 (se3).
     """
-def point_derivatives(chain: typing.Any, qs: typing.Any, point: typing.Any = None, body: typing.Any = None, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
+def point_derivatives(chain: typing.Any, qs: typing.Any, point: typing.Any = None, body: typing.Any = None, num_threads: typing.Any = 1) -> typing.Any:
     """
     Classical position, velocity, acceleration, jerk, ... of a point fixed on the target.
     
@@ -1328,7 +1764,7 @@ def point_derivatives(chain: typing.Any, qs: typing.Any, point: typing.Any = Non
     x^(m+1) = v^(m) + sum_j C(m, j) w^(m-j) x x^(j) with V^s = (w, v) (MATH.md §6); they
     differ from the linear parts of the spatial and body twist derivatives.
     """
-def screw_derivatives(chain: typing.Any, q: typing.Any, order: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, num_threads: typing.Any = 1) -> ScrewDerivatives:
+def screw_derivatives(chain: typing.Any, q: typing.Any, order: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, num_threads: typing.Any = 1) -> typing.Any:
     """
     Partial derivatives of order `order` of the joint screws at q, compact (MATH.md §4).
     
@@ -1344,8 +1780,11 @@ def screw_derivatives(chain: typing.Any, q: typing.Any, order: typing.Any, frame
     order : int
         1..screwjet.MAX_ORDER.
     frame : {'spatial', 'body', 'hybrid'} or Frame
-    body : int, optional
+    body : int, str or list, optional
         Target body r (body and hybrid frames are those of body r; only joints 0..r count).
+        Tree (required): a frame (link) name, a body index or a list of them (a list of results):
+        values over the target's path joints, index in tree joint numbers (the path's canonical
+        order, each index renamed to its tree joint), dof and dense() the tree's.
     num_threads : int
         Worker threads for a batch.
     
@@ -1461,7 +1900,7 @@ def skew(w: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64],
     """
     Skew matrix of a 3-vector: skew(w) @ x == cross(w, x). Returns (3, 3).
     """
-def twist_derivatives(chain: typing.Any, qs: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, all_bodies: typing.Any = False, num_threads: typing.Any = 1) -> numpy.typing.NDArray[numpy.float64]:
+def twist_derivatives(chain: typing.Any, qs: typing.Any, frame: typing.Any = 'spatial', body: typing.Any = None, all_bodies: typing.Any = False, num_threads: typing.Any = 1) -> typing.Any:
     """
     Twist, acceleration, jerk, jounce, ... of the target along a joint motion (MATH.md §6).
     
