@@ -93,6 +93,23 @@ offsets : (n, 4, 4) array
     B_r, the pose of body r in its parent body's frame (the ground's) at q_r = 0.
 kinds, joint_names, frames
     As in from_spatial.)doc")
+      .def_static(
+          "from_urdf",
+          [](const py::object& path_or_xml, const py::object& locked, const py::object& max_bytes) {
+            // The URDF reader is Python (screwjet.urdf_tree); it checks its own arguments.
+            return py::module_::import("screwjet.urdf_tree")
+                .attr("tree_from_urdf")(path_or_xml, locked, py::arg("max_bytes") = max_bytes)
+                .cast<PyTree>();
+          },
+          py::arg("path_or_xml"), py::arg("locked") = py::none(), py::kw_only(),
+          py::arg("max_bytes") = 64 << 20,
+          R"doc(The whole kinematic tree of a URDF, fixed base.
+
+Every revolute, continuous and prismatic joint is a tree joint, in Pinocchio's order
+(depth first from the root, a link's child joints by name): that is the order of q.
+Fixed joints fold into their bodies, every link stays a named frame (the str targets of
+``body=``), and the joints in ``locked`` (a dict name -> value, or names held at 0) are
+held. See :func:`screwjet.urdf_tree.tree_description` for the conventions and errors.)doc")
       .def_property_readonly(
           "dof", [](const PyTree& t) { return t.tree().dof(); }, "Number of joints n (len(q)).")
       .def_property_readonly(

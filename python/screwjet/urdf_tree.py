@@ -299,4 +299,25 @@ def tree_description(path_or_xml, locked=None, *, max_bytes: int = DEFAULT_MAX_B
     )
 
 
-__all__ = ["TreeFrame", "UrdfTree", "tree_description"]
+
+
+def tree_from_urdf(path_or_xml, locked=None, *, max_bytes: int = DEFAULT_MAX_BYTES):
+    """The :class:`screwjet.Tree` of a URDF (what ``Tree.from_urdf`` returns).
+
+    Parameters are those of :func:`tree_description`; the tree's joint names, frames (one
+    per link) and q order are the description's.
+    """
+    from ._core import Tree
+
+    d = tree_description(path_or_xml, locked, max_bytes=max_bytes)
+    return Tree.from_body(
+        list(d.parents),
+        d.body_screws,
+        d.offsets,
+        kinds=list(d.kinds),
+        joint_names=list(d.joint_names),
+        frames=[(name, body, placement) for name, body, placement in d.frames],
+    )
+
+
+__all__ = ["TreeFrame", "UrdfTree", "tree_description", "tree_from_urdf"]

@@ -30,7 +30,17 @@ REAL_KINDS = ("tol", "closure_tol", "rcond", "t", "max_bytes", "mass")
 FLAG_KINDS = ("all_bodies", "compact", "terms")
 STRING_KINDS = ("mode", "task", "convention")
 STRING_SEQUENCE_KINDS = ("kinds", "joint_types")
-NOT_ARRAYS = {"chain", "model", "loop", "mechanism", "frame", "form", "inertias", *INT_KINDS, *REAL_KINDS}
+NOT_ARRAYS = {
+    "chain",
+    "model",
+    "loop",
+    "mechanism",
+    "frame",
+    "form",
+    "inertias",
+    *INT_KINDS,
+    *REAL_KINDS,
+}
 NOT_ARRAYS |= {*FLAG_KINDS, *STRING_KINDS, *STRING_SEQUENCE_KINDS}
 NOT_ARRAYS |= {"tip", "base", "frames", "joint_names"}  # Tree: link names and named frames
 

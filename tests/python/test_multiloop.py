@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 import screwjet as sj
 from screwjet import mechanism_models as mm
 
@@ -127,7 +126,7 @@ def test_bad_input_names_the_argument():
     model = mm.watt_six_bar()
     mech = model.mechanism
     with pytest.raises(ValueError, match=r"joints\[0\]: connects body 1 to itself"):
-        sj.Mechanism([(1, 1)], np.zeros((6, 1)) + [[0], [0], [1], [0], [0], [0]])
+        sj.Mechanism([(1, 1)], np.array([[0.0], [0], [1], [0], [0], [0]]))
     with pytest.raises(ValueError, match="does not close loop"):
         sj.local_mobility(mech, np.full(7, 0.3))
     with pytest.raises(ValueError, match=r"inputs: joint 1 is named twice"):

@@ -171,8 +171,8 @@ bool spanContains(const DenseMatrix<S>& E,
 /// \brief Adds one loop's part of the order-2 forms: with the loop's spatial screws S_k in
 /// traversal order (6 x m), vars[k] the variable of traversal joint k (-1: a joint held
 /// still) and U_rows the loop's rows of the directions u_l (6 x c), forms[l](a, b) and
-/// forms[l](b, a) gain u_l^T [S_j, S_i] / 2 for j < i, a = vars[j], b = vars[i] (MATH.md
-/// §7.2, §9: F_2 sums the brackets of each loop in its traversal order).
+/// forms[l](b, a) gain u_l^T [S_j, S_i] / 2 for j < i, a = vars[j], b = vars[i]
+/// (MATH.md §7.2, §9: F_2 sums the brackets of each loop in its traversal order).
 template <typename S>
 void addSecondOrderForms(const Matrix6X<S>& screws,
                          const std::vector<int>& vars,
