@@ -299,8 +299,6 @@ def tree_description(path_or_xml, locked=None, *, max_bytes: int = DEFAULT_MAX_B
     )
 
 
-
-
 def tree_from_urdf(path_or_xml, locked=None, *, max_bytes: int = DEFAULT_MAX_BYTES):
     """The :class:`screwjet.Tree` of a URDF (what ``Tree.from_urdf`` returns).
 
