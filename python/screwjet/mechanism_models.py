@@ -8,17 +8,17 @@ with concurrent, mutually orthogonal axes, a universal joint two. Body 0 is the 
 Sources of the designs are listed in ``third_party_notes.md``; the dimensions are ours,
 chosen generic (no accidental symmetry) unless a model's purpose is a special position.
 
-=================  ======  ======  =====  ======================================
-model              joints  bodies  loops  inputs
-=================  ======  ======  =====  ======================================
-watt_six_bar       7       6       2      joint "crank" (ground - link 2)
-stephenson_six_bar 7       6       2      joint "crank"
-planar_3rrr        9       8       2      the three base joints
-delta              21      17      5      the three base joints (arms)
-rps_3              15      14      2      the three prismatic legs
-stewart_gough      36      32      5      the six prismatic legs
-bricard            6       6       1      joint "j0"
-=================  ======  ======  =====  ======================================
+===================  ======  ======  =====  ======================================
+model                joints  bodies  loops  inputs
+===================  ======  ======  =====  ======================================
+watt_six_bar         7       6       2      joint "crank" (ground - link 2)
+stephenson_six_bar   7       6       2      joint "crank"
+planar_3rrr          9       8       2      the three base joints
+delta                21      17      5      the three base joints (arms)
+rps_3                15      14      2      the three prismatic legs
+stewart_gough        36      32      5      the six prismatic legs
+bricard              6       6       1      joint "j0"
+===================  ======  ======  =====  ======================================
 """
 
 from __future__ import annotations
