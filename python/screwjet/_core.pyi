@@ -210,6 +210,17 @@ class Tree:
         frames : sequence of (name, body, (4, 4) placement), optional
             Named frames: the placement in body `body`'s frame (body -1: the ground).
         """
+    @staticmethod
+    def from_urdf(path_or_xml: typing.Any, locked: typing.Any = None, *, max_bytes: typing.Any = 67108864) -> Tree:
+        """
+        The whole kinematic tree of a URDF, fixed base.
+        
+        Every revolute, continuous and prismatic joint is a tree joint, in Pinocchio's order
+        (depth first from the root, a link's child joints by name): that is the order of q.
+        Fixed joints fold into their bodies, every link stays a named frame (the str targets of
+        ``body=``), and the joints in ``locked`` (a dict name -> value, or names held at 0) are
+        held. See :func:`screwjet.urdf_tree.tree_description` for the conventions and errors.
+        """
     def __getstate__(self) -> tuple:
         ...
     def __reduce__(self) -> tuple[typing.Any, tuple[type], typing.Any]:

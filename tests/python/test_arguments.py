@@ -291,6 +291,7 @@ def _constructible(cls):
 
 EXEMPT_MEMBERS = {
     "Chain.from_urdf": "the Python URDF loader checks its own arguments (test_from_urdf_*)",
+    "Tree.from_urdf": "the Python URDF tree reader checks its own arguments (test_tree_urdf)",
 }
 
 
