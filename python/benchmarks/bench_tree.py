@@ -16,8 +16,12 @@ Pinocchio):
   ``computeJointJacobians`` + ``updateFramePlacements`` + ``getFrameJacobian``
   (LOCAL_WORLD_ALIGNED) per leaf;
 - the kinematic Hessian of one leaf (the deepest): ``sj.jacobian_derivative(tree, q, 1,
-  "spatial", body=leaf)`` against ``computeJointKinematicHessians`` (WORLD, every joint);
-  checked against central differences of Pinocchio's Jacobian (1e-6).
+  "spatial", body=leaf)`` (the (6, n, n) tensor in tree joint numbers) against
+  ``computeJointKinematicHessians`` + ``getJointKinematicHessian`` (WORLD) of the leaf's joint,
+  and against ``computeJointKinematicHessians`` alone (which returns nothing); checked equal to
+  Pinocchio's tensor (1e-12; it comes back column-major: read with
+  ``np.asarray(H).ravel().reshape((6, n, n), order="F")``) and to central differences of
+  Pinocchio's Jacobian (1e-6).
 
 Microseconds per call, Python call included on both sides. The older synthetic 44-joint
 Talos-like tree (``talos_like``) is kept for ``--synthetic``.
@@ -160,7 +164,13 @@ def main():
         def screwjet_all(tree=tree, q=q, leaves=leaves):
             return sj.jacobian(tree, q, "hybrid", body=leaves)
 
-        def pinocchio_hessian(data=data, model=model, q=q):
+        joint = model.frames[frames[leaves.index(leaf)]].parentJoint
+
+        def pinocchio_hessian(data=data, model=model, q=q, joint=joint):
+            pin.computeJointKinematicHessians(model, data, q)
+            return pin.getJointKinematicHessian(model, data, joint, pin.WORLD)
+
+        def pinocchio_hessians_only(data=data, model=model, q=q):
             pin.computeJointKinematicHessians(model, data, q)
 
         def screwjet_hessian(tree=tree, q=q, leaf=leaf):
@@ -181,12 +191,20 @@ def main():
                 diff.append(pin.getFrameJacobian(model, data, fid, pin.WORLD))
             fd = (diff[0] - diff[1]) / (2 * h)
             np.testing.assert_allclose(H[[3, 4, 5, 0, 1, 2], :, j], fd, atol=1e-6)
+        # Pinocchio's tensor is column-major (6, n, n), rows (v, w), [:, i, j] = dJ_i / dq_j
+        theirs = np.asarray(pinocchio_hessian()).ravel().reshape((6, n, n), order="F")
+        np.testing.assert_allclose(H[[3, 4, 5, 0, 1, 2]], theirs, rtol=0, atol=1e-12)
         rows = [
             (f"Jacobians of all {len(leaves)} leaves (hybrid)", screwjet_all, pinocchio_all),
             (
                 f"kinematic Hessian of a leaf ({len(tree.support(leaf))} joints)",
                 screwjet_hessian,
                 pinocchio_hessian,
+            ),
+            (
+                "the same Hessian, against computeJointKinematicHessians alone",
+                screwjet_hessian,
+                pinocchio_hessians_only,
             ),
         ]
         for what, ours_fn, peer_fn in rows:

@@ -20,9 +20,12 @@ constexpr const char* kCompactForm = "screw_derivatives(...).values with .index"
 // The derivatives up to `order` of every configuration of q (GIL released, worker threads),
 // each handed to sink(data, b) while its workspace holds them.
 // `entries` is the column count of the order-`order` block (the work of one configuration).
+// joints: q holds a tree's configurations and c is the path chain of a target, path joint k
+// at tree joint joints[k] (gathered per configuration); nullptr: q is the chain's own.
 template <typename Sink>
 void derivativesOfBatch(const PyChain& c,
                         const Configurations& q,
+                        const std::vector<int>* joints,
                         Frame frame,
                         int order,
                         int body,
@@ -32,9 +35,19 @@ void derivativesOfBatch(const PyChain& c,
   const int n = c.chain().dof();
   runBatch(c, KinematicsKey{frame, order, body}, q.count(), num_threads, (long double)entries,
            [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
+             if (joints == nullptr) {
+               for (py::ssize_t b = b0; b < b1; ++b) {
+                 computeScrewDerivatives(c.chain(), d,
+                                         Eigen::Map<const Eigen::VectorXd>(q.row(b), n), order);
+                 sink(d, b);
+               }
+               return;
+             }
+             Eigen::VectorXd q_path(n);  // once per slice of the batch
              for (py::ssize_t b = b0; b < b1; ++b) {
-               computeScrewDerivatives(c.chain(), d, Eigen::Map<const Eigen::VectorXd>(q.row(b), n),
-                                       order);
+               const double* row = q.row(b);
+               for (int k = 0; k < n; ++k) q_path(k) = row[(*joints)[std::size_t(k)]];
+               computeScrewDerivatives(c.chain(), d, q_path, order);
                sink(d, b);
              }
            });
@@ -158,57 +171,128 @@ ScrewDerivatives screwDerivativesFromState(const py::handle& state) {
   });
 }
 
-// screw_derivatives of tree targets: the path chain's, its index and dense() in tree numbers.
-py::object treeScrewDerivatives(const PyTree& tree,
-                                const hints::ArrayLike& q_obj,
-                                const hints::Int& order,
-                                const hints::FrameLike& frame,
-                                const py::object& body,
-                                const hints::Int& threads) {
-  const TreeTargets targets = treeTargets(tree, body);
-  const Configurations q = treeConfigurations(q_obj, tree.tree().dof());
-  const py::object call = coreFunction("screw_derivatives");
-  py::list results;
-  for (std::size_t t = 0; t < targets.targets.size(); ++t) {
-    const std::shared_ptr<const TreePathEntry>& path = targets.paths[t];
+// screw_derivatives of a chain (arguments parsed): the bound function's chain form, which a
+// tree target's path chain runs too (q the tree's, joints the path's tree joints).
+ScrewDerivatives chainScrewDerivatives(const PyChain& c,
+                                       const Configurations& q,
+                                       const std::vector<int>* joints,
+                                       int order,
+                                       Frame frame,
+                                       int body,
+                                       int num_threads) {
+  const int n = c.chain().dof();
+  const int active = body < 0 ? n : body + 1;
+  // Size check first, in long double: 6 * entries may not fit in an int64 before it.
+  checkWorkspace(active, order, frame,
+                 approximateEntryCount(active, order, frame) * 6 * 8
+                     * (long double)std::max<py::ssize_t>(q.count(), 1),
+                 batchThreads(q.count(), num_threads));
+  const std::int64_t mcols = compactEntryCount(active, order, frame);
+  const py::ssize_t m6 = 6 * py::ssize_t(mcols);
+  // C order: the component-major blocks are copied whole.
+  std::vector<py::ssize_t> shape{6, py::ssize_t(mcols)};
+  if (q.batch >= 0) shape.insert(shape.begin(), q.batch);
+  py::array_t<double> values = emptyArray(shape);
+  double* o = values.mutable_data();
+  derivativesOfBatch(c, q, joints, frame, order, body, mcols, num_threads,
+                     [&](const Data& d, py::ssize_t b) {
+                       const double* block = d.derivatives[std::size_t(order)].data();
+                       copyPolled(block, block + m6, o + m6 * b);
+                     });
+  requireFiniteResult(values, "screw_derivatives", {q.array});
+  makeReadOnly(values);
+  return ScrewDerivatives{
+      values, order, n, active, body, frame, q.batch, mcols, c.denseExporters()};
+}
+
+// The path of each target of a derivative call; a frame on the ground has none (ValueError).
+const std::vector<std::shared_ptr<const TreePathEntry>>& derivativePaths(
+    const TreeTargets& targets) {
+  for (const auto& path : targets.paths) {
     if (!path) {
       throw py::value_error(
           "body: the target is a frame fixed on the ground; no joint moves "
           "it, so all its derivatives are zero");
     }
-    py::object result =
-        call(path->chain, pathConfigurations(q, path->joints), order, frame, py::none(), threads);
-    ScrewDerivatives& d = result.cast<ScrewDerivatives&>();
+  }
+  return targets.paths;
+}
+
+// A path's bound chain (built by PyTree::path as a screwjet.Chain).
+const PyChain& pathChain(const TreePathEntry& path) { return path.chain.cast<const PyChain&>(); }
+
+// screw_derivatives of tree targets: the path chain's (its C++ form, no Python call between),
+// its index and dense() in tree numbers.
+py::object treeScrewDerivatives(const PyTree& tree,
+                                const hints::ArrayLike& q_obj,
+                                const hints::Int& order_arg,
+                                const hints::FrameLike& frame_obj,
+                                const py::object& body,
+                                const hints::Int& threads_arg) {
+  const TreeTargets targets = treeTargets(tree, body);
+  const Configurations q = treeConfigurations(q_obj, tree.tree().dof());
+  const auto& paths = derivativePaths(targets);
+  const int order = parseOrder(order_arg, 1, kMaxOrder);
+  const Frame frame = parseFrame(frame_obj);
+  const int num_threads = parseThreads(threads_arg);
+  py::list results;
+  for (std::size_t t = 0; t < paths.size(); ++t) {
+    ScrewDerivatives d = chainScrewDerivatives(pathChain(*paths[t]), q, &paths[t]->joints, order,
+                                               frame, -1, num_threads);
     d.dof = tree.tree().dof();
     d.body = targets.targets[t].body;
-    d.tree_joints = std::shared_ptr<const std::vector<int>>(path, &path->joints);
-    results.append(result);
+    d.tree_joints = std::shared_ptr<const std::vector<int>>(paths[t], &paths[t]->joints);
+    results.append(py::cast(std::move(d)));
   }
   return targets.several ? py::object(results) : py::object(results[0]);
 }
 
-// jacobian_derivative of tree targets: the dense tree tensor of treeScrewDerivatives.
+// jacobian_derivative of tree targets: each path chain's order-v block written straight into
+// its target's slice of one (T?, B?, 6, n, ..., n) result in tree joint numbers (writeTreeDense,
+// which clears the slice and places the path's entries), without a compact result between.
 py::object treeJacobianDerivative(const PyTree& tree,
                                   const hints::ArrayLike& q_obj,
-                                  const hints::Int& order,
-                                  const hints::FrameLike& frame,
+                                  const hints::Int& order_arg,
+                                  const hints::FrameLike& frame_obj,
                                   const py::object& body,
                                   const hints::OptionalInt& max_bytes,
-                                  const hints::Int& threads,
+                                  const hints::Int& threads_arg,
                                   const py::object& out_obj) {
-  const py::object found = treeScrewDerivatives(tree, q_obj, order, frame, body, threads);
-  const bool several = py::isinstance<py::list>(found);
-  std::vector<py::object> dense;
-  for (const py::handle d : several ? py::list(found) : py::list(py::make_tuple(found))) {
-    dense.push_back(d.cast<ScrewDerivatives&>().dense(max_bytes));
+  const TreeTargets targets = treeTargets(tree, body);
+  const int n = tree.tree().dof();
+  const Configurations q = treeConfigurations(q_obj, n);
+  const auto& paths = derivativePaths(targets);
+  const int order = parseOrder(order_arg, 1, kMaxOrder);
+  const Frame frame = parseFrame(frame_obj);
+  const int num_threads = parseThreads(threads_arg);
+  const std::size_t limit =
+      out_obj.is_none() ? parseMaxBytes(max_bytes) : std::numeric_limits<std::size_t>::max();
+  // Each target's dense size first (the message points to the compact form), then the whole.
+  std::vector<py::ssize_t> shape;
+  for (const auto& path : paths) {
+    const CompactPattern pattern =
+        CompactPattern::screwEntries(frame, int(path->joints.size()), n, order);
+    shape = denseShape(DenseRequest{q.batch, {6}, pattern, kCompactForm}, limit);
+    checkWorkspace(int(path->joints.size()), order, frame, 0, batchThreads(q.count(), num_threads));
   }
-  const py::array_t<double> result = stackTargets(dense, several).cast<py::array_t<double>>();
-  if (out_obj.is_none()) return result;
-  const std::vector<py::ssize_t> shape(result.shape(), result.shape() + result.ndim());
-  const Configurations q = asConfigurations(q_obj, tree.tree().dof());
-  py::array_t<double> out =
-      outputArray(out_obj, shape, q.array, std::numeric_limits<std::size_t>::max());
-  std::copy(result.data(), result.data() + result.size(), out.mutable_data());
+  if (targets.several) shape.insert(shape.begin(), py::ssize_t(paths.size()));
+  py::array_t<double> out = outputArray(out_obj, shape, q.array, limit);
+  const std::size_t per = denseScalarCount(n, order);  // one configuration of one target
+  double* o = out.mutable_data();
+  std::atomic<bool> overflowed{false};  // checked on the compact block, while it is hot
+  for (std::size_t t = 0; t < paths.size(); ++t) {
+    const TreePathEntry& path = *paths[t];
+    double* target_out = o + per * std::size_t(q.count()) * t;
+    derivativesOfBatch(pathChain(path), q, &path.joints, frame, order, -1,
+                       compactEntryCount(int(path.joints.size()), order, frame), num_threads,
+                       [&](const Data& d, py::ssize_t b) {
+                         const auto& block = d.derivatives[std::size_t(order)];
+                         if (!allFinite(block.data(), std::size_t(block.size()))) overflowed = true;
+                         writeTreeDense(block, frame, path.joints, n, order,
+                                        target_out + per * std::size_t(b));
+                       });
+  }
+  if (overflowed) throwOverflow("jacobian_derivative", {q.array});
   return out;
 }
 
@@ -273,28 +357,8 @@ pattern. Its size is checked first: above max_bytes (default screwjet.get_memory
         const Configurations q = asConfigurations(q_obj, n);
         const Frame frame = parseFrame(frame_obj);
         const int body = parseBody(body_obj, n);
-        const int active = body < 0 ? n : body + 1;
-        // Size check first, in long double: 6 * entries may not fit in an int64 before it.
-        checkWorkspace(active, order, frame,
-                       approximateEntryCount(active, order, frame) * 6 * 8
-                           * (long double)std::max<py::ssize_t>(q.count(), 1),
-                       batchThreads(q.count(), num_threads));
-        const std::int64_t mcols = compactEntryCount(active, order, frame);
-        const py::ssize_t m6 = 6 * py::ssize_t(mcols);
-        // C order: the component-major blocks are copied whole.
-        std::vector<py::ssize_t> shape{6, py::ssize_t(mcols)};
-        if (q.batch >= 0) shape.insert(shape.begin(), q.batch);
-        py::array_t<double> values = emptyArray(shape);
-        double* o = values.mutable_data();
-        derivativesOfBatch(c, q, frame, order, body, mcols, num_threads,
-                           [&](const Data& d, py::ssize_t b) {
-                             const double* block = d.derivatives[std::size_t(order)].data();
-                             copyPolled(block, block + m6, o + m6 * b);
-                           });
-        requireFiniteResult(values, "screw_derivatives", {q.array});
-        makeReadOnly(values);
-        return annotated<OneOrList<ScrewDerivatives>>(py::cast(ScrewDerivatives{
-            values, order, n, active, body, frame, q.batch, mcols, c.denseExporters()}));
+        return annotated<OneOrList<ScrewDerivatives>>(
+            py::cast(chainScrewDerivatives(c, q, nullptr, order, frame, body, num_threads)));
       },
       py::arg("chain"), py::arg("q"), py::arg("order"), py::arg("frame") = "spatial",
       py::arg("body") = py::none(), py::arg("num_threads") = 1,
@@ -362,7 +426,7 @@ ValueError
         const std::size_t per = exporter->denseScalars(6);
         double* o = out.mutable_data();
         std::atomic<bool> overflowed{false};  // checked on the compact block, while it is hot
-        derivativesOfBatch(c, q, frame, order, body, pattern.columns(), num_threads,
+        derivativesOfBatch(c, q, nullptr, frame, order, body, pattern.columns(), num_threads,
                            [&](const Data& d, py::ssize_t b) {
                              const auto& block = d.derivatives[std::size_t(order)];
                              if (!allFinite(block.data(), std::size_t(block.size())))
