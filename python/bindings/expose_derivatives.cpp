@@ -275,7 +275,21 @@ py::object treeJacobianDerivative(const PyTree& tree,
     shape = denseShape(DenseRequest{q.batch, {6}, pattern, kCompactForm}, limit);
     checkWorkspace(int(path->joints.size()), order, frame, 0, batchThreads(q.count(), num_threads));
   }
-  if (targets.several) shape.insert(shape.begin(), py::ssize_t(paths.size()));
+  if (targets.several) {
+    shape.insert(shape.begin(), py::ssize_t(paths.size()));
+    long double bytes = sizeof(double);
+    for (const py::ssize_t d : shape) bytes *= (long double)d;
+    if (bytes > (long double)limit) {
+      std::ostringstream os;
+      os << "the dense order-" << order << " tensors of the " << paths.size() << " targets (";
+      for (std::size_t k = 0; k < shape.size(); ++k) os << (k ? ", " : "") << shape[k];
+      os << ") need " << bytes << " bytes, over the limit of " << limit
+         << " bytes (max_bytes= or screwjet.set_memory_limit); ask for fewer targets at once or "
+            "use the compact form "
+         << kCompactForm;
+      throw py::value_error(os.str());
+    }
+  }
   py::array_t<double> out = outputArray(out_obj, shape, q.array, limit);
   const std::size_t per = denseScalarCount(n, order);  // one configuration of one target
   double* o = out.mutable_data();

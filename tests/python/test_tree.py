@@ -186,6 +186,41 @@ def test_several_targets_and_batches_of_derivatives():
     assert dense.shape == (len(tree.leaves), 3, 6, 8, 8)
 
 
+@pytest.mark.parametrize("frame", FRAMES)
+def test_several_targets_write_one_dense_result(frame):
+    """body=[...] with a batch: each target's slice of the one (T, B, 6, n, n, n) result is the
+    reference's path tensor in tree numbers, zero elsewhere, also into an out= full of NaN."""
+    tree, Y, A, parents, _frames, rng = random_tree(9)
+    qs = rng.normal(size=(2, 8))
+    leaves = list(tree.leaves)
+    dense = sj.jacobian_derivative(tree, qs, 2, frame, body=leaves)
+    assert dense.shape == (len(leaves), 2, 6, 8, 8, 8)
+    for t, leaf in enumerate(leaves):
+        Yp, home, joints = path_reference(Y, A, parents, leaf, np.eye(4))
+        for b in range(2):
+            expected = np.zeros((6, 8, 8, 8))
+            expected[np.ix_(range(6), joints, joints, joints)] = ref.screw_derivative_dense(
+                Yp, home, qs[b, joints], 2, frame
+            )
+            np.testing.assert_allclose(dense[t, b], expected, atol=1e-10)
+    out = np.full_like(dense, np.nan)
+    assert sj.jacobian_derivative(tree, qs, 2, frame, body=leaves, out=out) is out
+    np.testing.assert_array_equal(out, dense)
+
+
+def test_several_targets_dense_size_is_checked_whole():
+    """max_bytes bounds the stacked result of body=[...], not each target's tensor alone."""
+    tree, *_, rng = random_tree(9)
+    q = rng.normal(size=8)
+    one = 6 * 8 * 8 * 8  # bytes of one target's (6, 8, 8) tensor
+    leaves = list(tree.leaves)[:2]
+    assert sj.jacobian_derivative(tree, q, 1, body=leaves, max_bytes=2 * one).shape == (2, 6, 8, 8)
+    with pytest.raises(ValueError, match=r"tensors of the 2 targets \(2, 6, 8, 8\) need"):
+        sj.jacobian_derivative(tree, q, 1, body=leaves, max_bytes=2 * one - 1)
+    with pytest.raises(ValueError, match="compact form"):
+        sj.jacobian_derivative(tree, q, 1, body=leaves, max_bytes=one - 1)
+
+
 def test_the_chain_is_the_tree_with_one_path():
     rng = np.random.default_rng(11)
     Y, home, A, kinds = ref.random_chain(rng, 6)
