@@ -23,7 +23,8 @@ Pinocchio):
   ``np.asarray(H).ravel().reshape((6, n, n), order="F")``) and to central differences of
   Pinocchio's Jacobian (1e-6).
 
-Microseconds per call, Python call included on both sides. The older synthetic 44-joint
+Microseconds per call, Python call included on both sides (``--cpu-time``: the thread's CPU
+time, for a loaded machine). The older synthetic 44-joint
 Talos-like tree (``talos_like``) is kept for ``--synthetic``.
 """
 
@@ -121,12 +122,12 @@ def synthetic():
     )
 
 
-def alternate(ours, peer, quick):
+def alternate(ours, peer, quick, clock=time.perf_counter):
     def loop(fn, number):
-        t0 = time.perf_counter()
+        t0 = clock()
         for _ in range(number):
             fn()
-        return (time.perf_counter() - t0) / number
+        return (clock() - t0) / number
 
     number = 1
     while loop(ours, number) * number < (0.02 if quick else 0.1):
@@ -143,7 +144,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--synthetic", action="store_true", help="the 44-joint Talos-like tree too")
+    ap.add_argument(
+        "--cpu-time",
+        action="store_true",
+        help="time with the thread's CPU clock (a loaded machine: a preempted round then costs "
+        "nothing) instead of the wall clock",
+    )
     args = ap.parse_args()
+    clock = time.thread_time if args.cpu_time else time.perf_counter
     robots = [robot("talos_reduced"), robot("baxter")] + ([synthetic()] if args.synthetic else [])
     print(f"load average before {os.getloadavg()[0]:.2f}")
     print("| robot | quantity | screwjet µs | Pinocchio µs | screwjet / Pinocchio |")
@@ -208,7 +216,7 @@ def main():
             ),
         ]
         for what, ours_fn, peer_fn in rows:
-            t_s, t_p, ratio = alternate(ours_fn, peer_fn, args.quick)
+            t_s, t_p, ratio = alternate(ours_fn, peer_fn, args.quick, clock)
             print(f"| {name} ({n}) | {what} | {t_s:.2f} | {t_p:.2f} | {ratio:.2f} |", flush=True)
     print(f"load average after {os.getloadavg()[0]:.2f}")
 
