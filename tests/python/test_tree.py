@@ -206,6 +206,14 @@ def test_several_targets_write_one_dense_result(frame):
     out = np.full_like(dense, np.nan)
     assert sj.jacobian_derivative(tree, qs, 2, frame, body=leaves, out=out) is out
     np.testing.assert_array_equal(out, dense)
+    many = rng.normal(size=(40, 8))  # worker threads write their configurations' slices
+    threaded = sj.jacobian_derivative(tree, many, 1, frame, body=leaves, num_threads=2)
+    np.testing.assert_array_equal(
+        threaded, sj.jacobian_derivative(tree, many, 1, frame, body=leaves)
+    )
+    np.testing.assert_array_equal(
+        threaded[:, 7], sj.jacobian_derivative(tree, many[7], 1, frame, body=leaves)
+    )
 
 
 def test_several_targets_dense_size_is_checked_whole():
