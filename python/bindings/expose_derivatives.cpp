@@ -35,19 +35,15 @@ void derivativesOfBatch(const PyChain& c,
   const int n = c.chain().dof();
   runBatch(c, KinematicsKey{frame, order, body}, q.count(), num_threads, (long double)entries,
            [&](Data& d, py::ssize_t b0, py::ssize_t b1) {
-             if (joints == nullptr) {
-               for (py::ssize_t b = b0; b < b1; ++b) {
-                 computeScrewDerivatives(c.chain(), d,
-                                         Eigen::Map<const Eigen::VectorXd>(q.row(b), n), order);
-                 sink(d, b);
-               }
-               return;
-             }
-             Eigen::VectorXd q_path(n);  // once per slice of the batch
+             Eigen::VectorXd q_path(joints ? n : 0);  // a tree target's, once per slice
              for (py::ssize_t b = b0; b < b1; ++b) {
                const double* row = q.row(b);
-               for (int k = 0; k < n; ++k) q_path(k) = row[(*joints)[std::size_t(k)]];
-               computeScrewDerivatives(c.chain(), d, q_path, order);
+               if (joints) {
+                 for (int k = 0; k < n; ++k) q_path(k) = row[(*joints)[std::size_t(k)]];
+                 row = q_path.data();
+               }
+               computeScrewDerivatives(c.chain(), d, Eigen::Map<const Eigen::VectorXd>(row, n),
+                                       order);
                sink(d, b);
              }
            });
@@ -284,9 +280,7 @@ py::object treeJacobianDerivative(const PyTree& tree,
       os << "the dense order-" << order << " tensors of the " << paths.size() << " targets (";
       for (std::size_t k = 0; k < shape.size(); ++k) os << (k ? ", " : "") << shape[k];
       os << ") need " << bytes << " bytes, over the limit of " << limit
-         << " bytes (max_bytes= or screwjet.set_memory_limit); ask for fewer targets at once or "
-            "use the compact form "
-         << kCompactForm;
+         << " bytes (max_bytes= or screwjet.set_memory_limit); ask for fewer targets at once";
       throw py::value_error(os.str());
     }
   }
