@@ -16,10 +16,15 @@ Pinocchio):
   ``computeJointJacobians`` + ``updateFramePlacements`` + ``getFrameJacobian``
   (LOCAL_WORLD_ALIGNED) per leaf;
 - the kinematic Hessian of one leaf (the deepest): ``sj.jacobian_derivative(tree, q, 1,
-  "spatial", body=leaf)`` against ``computeJointKinematicHessians`` (WORLD, every joint);
-  checked against central differences of Pinocchio's Jacobian (1e-6).
+  "spatial", body=leaf)`` (the (6, n, n) tensor in tree joint numbers) against
+  ``computeJointKinematicHessians`` + ``getJointKinematicHessian`` (WORLD) of the leaf's joint,
+  and against ``computeJointKinematicHessians`` alone (which returns nothing); checked equal to
+  Pinocchio's tensor (1e-12; it comes back column-major: read with
+  ``np.asarray(H).ravel().reshape((6, n, n), order="F")``) and to central differences of
+  Pinocchio's Jacobian (1e-6).
 
-Microseconds per call, Python call included on both sides. The older synthetic 44-joint
+Microseconds per call, Python call included on both sides (``--cpu-time``: the thread's CPU
+time, for a loaded machine). The older synthetic 44-joint
 Talos-like tree (``talos_like``) is kept for ``--synthetic``.
 """
 
@@ -117,12 +122,12 @@ def synthetic():
     )
 
 
-def alternate(ours, peer, quick):
+def alternate(ours, peer, quick, clock=time.perf_counter):
     def loop(fn, number):
-        t0 = time.perf_counter()
+        t0 = clock()
         for _ in range(number):
             fn()
-        return (time.perf_counter() - t0) / number
+        return (clock() - t0) / number
 
     number = 1
     while loop(ours, number) * number < (0.02 if quick else 0.1):
@@ -139,7 +144,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--synthetic", action="store_true", help="the 44-joint Talos-like tree too")
+    ap.add_argument(
+        "--cpu-time",
+        action="store_true",
+        help="time with the thread's CPU clock (a loaded machine: a preempted round then costs "
+        "nothing) instead of the wall clock",
+    )
     args = ap.parse_args()
+    clock = time.thread_time if args.cpu_time else time.perf_counter
     robots = [robot("talos_reduced"), robot("baxter")] + ([synthetic()] if args.synthetic else [])
     print(f"load average before {os.getloadavg()[0]:.2f}")
     print("| robot | quantity | screwjet µs | Pinocchio µs | screwjet / Pinocchio |")
@@ -160,7 +172,13 @@ def main():
         def screwjet_all(tree=tree, q=q, leaves=leaves):
             return sj.jacobian(tree, q, "hybrid", body=leaves)
 
-        def pinocchio_hessian(data=data, model=model, q=q):
+        joint = model.frames[frames[leaves.index(leaf)]].parentJoint
+
+        def pinocchio_hessian(data=data, model=model, q=q, joint=joint):
+            pin.computeJointKinematicHessians(model, data, q)
+            return pin.getJointKinematicHessian(model, data, joint, pin.WORLD)
+
+        def pinocchio_hessians_only(data=data, model=model, q=q):
             pin.computeJointKinematicHessians(model, data, q)
 
         def screwjet_hessian(tree=tree, q=q, leaf=leaf):
@@ -181,6 +199,9 @@ def main():
                 diff.append(pin.getFrameJacobian(model, data, fid, pin.WORLD))
             fd = (diff[0] - diff[1]) / (2 * h)
             np.testing.assert_allclose(H[[3, 4, 5, 0, 1, 2], :, j], fd, atol=1e-6)
+        # Pinocchio's tensor is column-major (6, n, n), rows (v, w), [:, i, j] = dJ_i / dq_j
+        theirs = np.asarray(pinocchio_hessian()).ravel().reshape((6, n, n), order="F")
+        np.testing.assert_allclose(H[[3, 4, 5, 0, 1, 2]], theirs, rtol=0, atol=1e-12)
         rows = [
             (f"Jacobians of all {len(leaves)} leaves (hybrid)", screwjet_all, pinocchio_all),
             (
@@ -188,9 +209,14 @@ def main():
                 screwjet_hessian,
                 pinocchio_hessian,
             ),
+            (
+                "the same Hessian, against computeJointKinematicHessians alone",
+                screwjet_hessian,
+                pinocchio_hessians_only,
+            ),
         ]
         for what, ours_fn, peer_fn in rows:
-            t_s, t_p, ratio = alternate(ours_fn, peer_fn, args.quick)
+            t_s, t_p, ratio = alternate(ours_fn, peer_fn, args.quick, clock)
             print(f"| {name} ({n}) | {what} | {t_s:.2f} | {t_p:.2f} | {ratio:.2f} |", flush=True)
     print(f"load average after {os.getloadavg()[0]:.2f}")
 
