@@ -396,7 +396,10 @@ TEST(ClosureDerivatives, OutputTwistsAndTheInverseProblemRoundTrip) {
   EXPECT_MATRIX_NEAR(back.joints, forward.joints, 1e-10);
   // The platform pose along the closure path q(t) = q' t + ...: its first-order spatial
   // twist is (dC/dt) C^-1 at t = 0, from the path product of the test's own exponentials.
-  const auto [path, signs] = mech.pathTo(1);
+  // Named members, not a structured binding: C++17 lambdas cannot capture those (clang refuses).
+  const auto route = mech.pathTo(1);
+  const std::vector<int>& path = route.first;
+  const std::vector<int>& signs = route.second;
   auto pose = [&](double t) {
     Mat4 C = Mat4::Identity();
     for (std::size_t k = 0; k < path.size(); ++k) {
