@@ -32,9 +32,14 @@ void inverseDynamicsDerivativesFromPass(const DynamicModelTpl<S>& model, Dynamic
     d.dtau_dq.setZero();
     d.dtau_dv.setZero();
   }
-  for (int i = 0; i < n; ++i) {  // a_i = Ic_i S_i, b_i = Bc_i^T S_i (for m = i > k)
-    d.scratch.col(i) = d.composite[std::size_t(i)] * Sx.col(i);
-    d.scratch2.col(i) = d.gyroscopic[std::size_t(i)].transpose() * Sx.col(i);
+  // Per joint i (for the entries with m = i > k): a_i = Ic_i S_i and e_i = Bc_i^T S_i +
+  // S_i x* Hc_i, since [X, S_i] . Hc_i = X . (S_i x* Hc_i); each pair then costs four dot
+  // products and no bracket.
+  for (int i = 0; i < n; ++i) {
+    const std::size_t ii = std::size_t(i);
+    d.scratch.col(i) = d.composite[ii] * Sx.col(i);
+    d.scratch2.col(i) = d.gyroscopic[ii].transpose() * Sx.col(i)
+                        + internal::forceBracket<S>(Sx.col(i), d.composite_momenta.col(i));
   }
   for (int k = 0; k < n; ++k) {
     const std::size_t kk = std::size_t(k);
@@ -52,13 +57,14 @@ void inverseDynamicsDerivativesFromPass(const DynamicModelTpl<S>& model, Dynamic
       d.dtau_dv(i, k) = Sx.col(i).dot(dFv);
     }
     // i carried by k: m = i; S_i . (S_k x* Fc_i) = -[S_k, S_i] . Fc_i cancels the dS_i/dq_k term
+    //   d tau_i/dq_k = a_i . u_k - e_i . S'_k,  d tau_i/dq'_k = 2 a_i . S'_k - e_i . S_k
+    const Vector6<S> Sdk2 = S(2) * Sdk;
     for (int i = k + 1; i < n; ++i) {
       if (!serial && !model.carries(k, i)) continue;
-      const auto Hc = d.composite_momenta.col(i);
-      d.dtau_dq(i, k) =
-          d.scratch.col(i).dot(u) - lieBracket(Sdk, Sx.col(i)).dot(Hc) - d.scratch2.col(i).dot(Sdk);
-      d.dtau_dv(i, k) = S(2) * d.scratch.col(i).dot(Sdk) - d.scratch2.col(i).dot(Sk)
-                        - lieBracket(Sk, Sx.col(i)).dot(Hc);
+      const auto a = d.scratch.col(i);
+      const auto e = d.scratch2.col(i);
+      d.dtau_dq(i, k) = a.dot(u) - e.dot(Sdk);
+      d.dtau_dv(i, k) = a.dot(Sdk2) - e.dot(Sk);
     }
   }
 }
