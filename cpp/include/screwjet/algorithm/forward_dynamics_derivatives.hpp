@@ -49,6 +49,39 @@ void addJointAccelerations(const DynamicModelTpl<S>& model,
   d.composite_wrenches += dF;
 }
 
+// [-M^-1 dtau/dq | -M^-1 dtau/dq' | M^-1] into d.forward_derivatives from the factor
+// M = L L^T in d.llt: M^-1 = W^T W with W = L^-1, then two matrix products. W is built column
+// by column by forward substitution over e_j from row j on (n^3/6 multiply-adds, where a
+// triangular solve over the identity does n^3), in the first block, which the first product
+// overwrites after; M^-1's lower triangle is W^T W from the rows k >= i (n^3/6), mirrored.
+// A product runs at the full speed of the block kernel, a solve over the 2n columns of
+// dtau/dq and dtau/dq' at about half of it.
+template <typename S>
+void forwardDerivativesFromInverse(int n, DynamicsDataTpl<S>& d) {
+  auto& out = d.forward_derivatives;
+  const auto& L = d.llt.matrixLLT();  // L in the lower triangle
+  auto W = out.leftCols(n);
+  auto Minv = out.rightCols(n);
+  for (int j = 0; j < n; ++j) {
+    auto x = W.col(j);
+    x.tail(n - j).setZero();
+    x(j) = S(1);
+    for (int k = j; k < n; ++k) {
+      x(k) /= L(k, k);
+      x.tail(n - k - 1) -= x(k) * L.col(k).tail(n - k - 1);
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = j; i < n; ++i) {
+      const S m = W.col(i).tail(n - i).dot(W.col(j).tail(n - i));
+      Minv(i, j) = m;
+      Minv(j, i) = m;
+    }
+  }
+  out.leftCols(n).noalias() = -Minv * d.dtau_dq;
+  out.middleCols(n, n).noalias() = -Minv * d.dtau_dv;
+}
+
 }  // namespace internal
 
 /// \brief Partial derivatives of the forward dynamics q'' = M^-1 (tau - C q' - g) into
@@ -81,11 +114,7 @@ void computeForwardDynamicsDerivatives(const DynamicModelTpl<S>& model,
   d.llt.solveInPlace(d.qdd);
   internal::addJointAccelerations(model, d, d.qdd);
   internal::inverseDynamicsDerivativesFromPass(model, d);
-  auto& out = d.forward_derivatives;
-  out.leftCols(n) = -d.dtau_dq;
-  out.middleCols(n, n) = -d.dtau_dv;
-  out.rightCols(n).setIdentity();
-  d.llt.solveInPlace(out);
+  internal::forwardDerivativesFromInverse(n, d);
 }
 
 /// The three blocks of the forward-dynamics derivatives, each n x n.
