@@ -2,7 +2,6 @@
 // TreeTpl: an immutable kinematic tree of one-DOF joints, fixed base (MATH.md §2, §8).
 #pragma once
 
-#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -11,11 +10,10 @@
 #include "screwjet/config.hpp"
 #include "screwjet/core/errors.hpp"
 #include "screwjet/core/joint.hpp"
-#include "screwjet/core/rotation_shape.hpp"
 #include "screwjet/core/se3.hpp"
 #include "screwjet/core/types.hpp"
 #include "screwjet/model/chain.hpp"
-#include "screwjet/model/joint_frames.hpp"
+#include "screwjet/model/joint_set.hpp"
 
 namespace screwjet {
 
@@ -36,9 +34,12 @@ struct TreeFrameTpl {
 /// chain is the tree whose parents are r - 1; `path(b)` is the chain of joints that move body b
 /// (its support), and every derivative on a tree is the chain derivative of a target's path,
 /// placed in the tree's joint numbering. Named frames (URDF links) sit on bodies.
-/// Immutable after construction: one tree may be shared by any number of threads.
+/// Immutable after construction: one tree may be shared by any number of threads. The joints'
+/// set-up and accessors are the chain's (internal::JointSetTpl).
 template <typename Scalar_>
-class TreeTpl {
+class TreeTpl : public internal::JointSetTpl<Scalar_> {
+  using Base = internal::JointSetTpl<Scalar_>;
+
  public:
   using Scalar = Scalar_;
   using SE3 = SE3Tpl<Scalar>;
@@ -61,20 +62,11 @@ class TreeTpl {
                           const std::vector<std::tuple<std::string, int, Pose>>& frames = {},
                           const Tolerances<Scalar>& tol = {}) {
     TreeTpl t;
-    const int n = t.init(screws, parents, kinds, std::move(joint_names), tol);
+    const int n = t.init(screws, parents, kinds, std::move(joint_names), tol, t.X_);
     if (int(offsets.size()) != n) {
       internal::fail("offsets: expected ", n, " poses (one per joint), got ", offsets.size());
     }
-    t.B_.resize(std::size_t(n));
-    t.A_.resize(std::size_t(n));
-    t.Y_.resize(6, n);
-    for (int r = 0; r < n; ++r) {
-      const std::size_t k = std::size_t(r);
-      t.B_[k] = internal::validatePose<Scalar>(offsets[k], "offsets", r, tol.unit_norm);
-      const int p = t.parents_[k];
-      t.A_[k] = p < 0 ? t.B_[k] : t.A_[std::size_t(p)] * t.B_[k];
-      t.Y_.col(r) = t.A_[k].actScrew(t.X_.col(r));
-    }
+    t.placeFromOffsets(t.parents_, offsets, tol);
     t.finish(frames, tol);
     return t;
   }
@@ -90,22 +82,11 @@ class TreeTpl {
                              const std::vector<std::tuple<std::string, int, Pose>>& frames = {},
                              const Tolerances<Scalar>& tol = {}) {
     TreeTpl t;
-    const int n = t.init(screws, parents, kinds, std::move(joint_names), tol);
+    const int n = t.init(screws, parents, kinds, std::move(joint_names), tol, t.Y_);
     if (!body_poses.empty() && int(body_poses.size()) != n) {
       internal::fail("body_poses: expected ", n, " poses (one per joint), got ", body_poses.size());
     }
-    t.Y_ = t.X_;  // init validated the screws into X_; here they are spatial
-    t.A_.resize(std::size_t(n));
-    t.B_.resize(std::size_t(n));
-    for (int r = 0; r < n; ++r) {
-      const std::size_t k = std::size_t(r);
-      t.A_[k] = body_poses.empty()
-                    ? SE3()
-                    : internal::validatePose<Scalar>(body_poses[k], "body_poses", r, tol.unit_norm);
-      t.X_.col(r) = t.A_[k].actInvScrew(t.Y_.col(r));
-      const int p = t.parents_[k];
-      t.B_[k] = p < 0 ? t.A_[k] : t.A_[std::size_t(p)].inverse() * t.A_[k];
-    }
+    t.placeFromPoses(t.parents_, body_poses, SE3(), tol);
     t.finish(frames, tol);
     return t;
   }
@@ -126,8 +107,6 @@ class TreeTpl {
                     {{"tip", n - 1, chain.tip().homogeneous()}});
   }
 
-  /// Number of joints n (the length of q).
-  int dof() const { return int(X_.cols()); }
   /// The joint whose body carries body r (-1: the ground).
   int parent(int r) const { return parents_.at(std::size_t(r)); }
   const std::vector<int>& parents() const { return parents_; }
@@ -150,29 +129,12 @@ class TreeTpl {
                    " frames)");
   }
 
-  const Matrix6X<Scalar>& bodyScrews() const { return X_; }
-  const Matrix6X<Scalar>& spatialScrewsAtZero() const { return Y_; }
-  const SE3& relativePlacement(int r) const { return B_.at(std::size_t(r)); }
-  const SE3& referencePlacement(int r) const { return A_.at(std::size_t(r)); }
-  JointType jointType(int i) const { return types_.at(std::size_t(i)); }
-  Scalar pitch(int i) const { return pitches_.at(std::size_t(i)); }
-  bool isPrismatic(int i) const { return types_[std::size_t(i)] == JointType::Prismatic; }
-  /// Joint frame r in body r's frame (model/joint_frames.hpp).
-  const SE3& jointFrame(int r) const { return G_.at(std::size_t(r)); }
-  /// G_parent^-1 B_r G_r: joint frame r in its parent's joint frame (the ground's frame for a
-  /// root joint) at q_r = 0.
-  const SE3& jointOffset(int r) const { return Bj_.at(std::size_t(r)); }
-  RotationShape offsetShape(int r) const {
-    SCREWJET_ASSERT(r >= 0 && std::size_t(r) < offset_shapes_.size());
-    return offset_shapes_[std::size_t(r)];
-  }
-
   /// \brief The serial chain of body `body`'s support, with the tip at `tip` (a pose in body
   /// `body`'s frame): its joint k is tree joint support(body)[k], and its kinematics is the
   /// tree's for that target. \throws std::invalid_argument for a body out of range.
   ChainTpl<Scalar> path(int body, const SE3& tip = SE3()) const {
-    if (body < 0 || body >= dof()) {
-      internal::fail("body: expected a body index in 0..", dof() - 1, ", got ", body);
+    if (body < 0 || body >= this->dof()) {
+      internal::fail("body: expected a body index in 0..", this->dof() - 1, ", got ", body);
     }
     const std::vector<int>& joints = support(body);
     const int m = int(joints.size());
@@ -192,11 +154,14 @@ class TreeTpl {
  private:
   TreeTpl() = default;
 
+  // Checks the topology, the screws (validated into `screws_out`: X_ or Y_, by the
+  // description) and the joint names; returns n.
   int init(const Matrix6X<Scalar>& screws,
            const std::vector<int>& parents,
            const std::vector<JointType>& kinds,
            std::vector<std::string> joint_names,
-           const Tolerances<Scalar>& tol) {
+           const Tolerances<Scalar>& tol,
+           Matrix6X<Scalar>& screws_out) {
     const int n = int(screws.cols());
     if (n < 1) internal::fail("screws: a tree needs at least one joint; got shape (6, 0)");
     if (int(parents.size()) != n) {
@@ -213,17 +178,7 @@ class TreeTpl {
       }
     }
     parents_ = parents;
-    X_.resize(6, n);
-    types_.resize(std::size_t(n));
-    pitches_.resize(std::size_t(n));
-    for (int r = 0; r < n; ++r) {
-      std::optional<JointType> requested;
-      if (!kinds.empty()) requested = kinds[std::size_t(r)];
-      const auto v = internal::validateScrew<Scalar>(screws.col(r), r, requested, tol);
-      X_.col(r) = v.screw;
-      types_[std::size_t(r)] = v.type;
-      pitches_[std::size_t(r)] = v.pitch;
-    }
+    screws_out = this->validateScrews(screws, kinds, tol);
     if (joint_names.empty()) {
       for (int r = 0; r < n; ++r) joint_names.push_back(internal::concat("joint", r));
     }
@@ -245,7 +200,7 @@ class TreeTpl {
   // Topology tables, joint frames and the named frames, once X_, B_ are set.
   void finish(const std::vector<std::tuple<std::string, int, Pose>>& frames,
               const Tolerances<Scalar>& tol) {
-    const int n = dof();
+    const int n = this->dof();
     supports_.assign(std::size_t(n), {});
     children_.assign(std::size_t(n) + 1, {});
     for (int r = 0; r < n; ++r) {
@@ -258,17 +213,7 @@ class TreeTpl {
     for (int r = 0; r < n; ++r) {
       if (children_[std::size_t(r) + 1].empty()) leaves_.push_back(r);
     }
-    G_.resize(std::size_t(n));
-    Bj_.resize(std::size_t(n));
-    offset_shapes_.resize(std::size_t(n));
-    for (int r = 0; r < n; ++r)
-      G_[std::size_t(r)] = internal::jointFrameOf<Scalar>(X_.col(r), isPrismatic(r));
-    for (int r = 0; r < n; ++r) {
-      const int p = parents_[std::size_t(r)];
-      const SE3 previous = p < 0 ? SE3() : G_[std::size_t(p)].inverse();
-      Bj_[std::size_t(r)] = previous * B_[std::size_t(r)] * G_[std::size_t(r)];
-      offset_shapes_[std::size_t(r)] = internal::rotationShape(Bj_[std::size_t(r)].R);
-    }
+    this->initJointFrames(parents_);
     frames_.clear();
     for (std::size_t f = 0; f < frames.size(); ++f) {
       const auto& [name, body, placement] = frames[f];
@@ -290,11 +235,10 @@ class TreeTpl {
   std::vector<int> leaves_;
   std::vector<std::string> joint_names_;
   std::vector<Frame> frames_;
-  Matrix6X<Scalar> X_, Y_;
-  std::vector<SE3> B_, A_, G_, Bj_;
-  std::vector<RotationShape> offset_shapes_;
-  std::vector<JointType> types_;
-  std::vector<Scalar> pitches_;
+  using Base::B_;
+  using Base::types_;
+  using Base::X_;
+  using Base::Y_;
 };
 
 using Tree = TreeTpl<double>;
