@@ -22,27 +22,6 @@ const char* factoryName(ChainRecipe::Factory f) {
   return "body";
 }
 
-py::array_t<double> matrixOut(const Eigen::MatrixXd& M) {
-  py::array_t<double> out = emptyArray({py::ssize_t(M.rows()), py::ssize_t(M.cols())});
-  Eigen::Map<RowMatrixX<double>>(out.mutable_data(), M.rows(), M.cols()) = M;
-  return out;
-}
-
-py::array_t<double> poseOut(const Matrix4<double>& T) {
-  py::array_t<double> out = emptyArray({py::ssize_t(4), py::ssize_t(4)});
-  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(out.mutable_data()) = T;
-  return out;
-}
-
-py::array_t<double> posesOut(const std::vector<Matrix4<double>>& poses) {
-  py::array_t<double> out = emptyArray({py::ssize_t(poses.size()), py::ssize_t(4), py::ssize_t(4)});
-  for (std::size_t r = 0; r < poses.size(); ++r) {
-    Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(out.mutable_data() + 16 * r) =
-        poses[r];
-  }
-  return out;
-}
-
 // The recipe of a chain built before recipes were kept: its body description.
 ChainRecipe bodyDescription(const Chain& c) {
   ChainRecipe r;
@@ -160,14 +139,11 @@ PyChain buildChain(ChainRecipe r) {
 
 py::tuple chainState(const PyChain& chain) {
   const ChainRecipe r = chain.recipe() ? *chain.recipe() : bodyDescription(chain.chain());
-  py::list kinds;
-  for (JointType k : r.kinds) kinds.append(jointTypeName(k));
   const bool body = r.factory == ChainRecipe::Factory::Body;
   return py::make_tuple(
-      1, factoryName(r.factory), matrixOut(r.table),
-      r.pose ? py::object(poseOut(*r.pose)) : py::object(py::none()),
-      r.poses.empty() && !body ? py::object(py::none()) : py::object(posesOut(r.poses)),
-      r.kinds.empty() ? py::object(py::none()) : py::object(py::tuple(kinds)),
+      1, factoryName(r.factory), stateMatrix(r.table),
+      r.pose ? py::object(statePose(*r.pose)) : py::object(py::none()), statePoses(r.poses, body),
+      stateKinds(r.kinds),
       r.factory == ChainRecipe::Factory::DH
           ? py::object(py::str(r.convention == DHConvention::Modified ? "modified" : "standard"))
           : py::object(py::none()));
@@ -176,13 +152,10 @@ py::tuple chainState(const PyChain& chain) {
 PyChain chainFromState(const py::handle& state) {
   return rebuildFromState("Chain", [&] {
     const py::tuple t = checkedState(state, 7);
-    const py::handle factory = t[1];
-    const std::string name = py::isinstance<py::str>(factory) ? factory.cast<std::string>() : "";
+    const std::string name = stateFactory(t, {"spatial", "body", "dh"});
     if (name == "spatial") return buildChain(spatialRecipe(t[2], t[3], t[4], t[5]));
     if (name == "body") return buildChain(bodyRecipe(t[2], t[4], t[3], t[5]));
-    if (name == "dh") return buildChain(dhRecipe(t[2], t[6], t[5], t[3]));
-    throw py::value_error("factory: expected 'spatial', 'body' or 'dh', got "
-                          + py::repr(factory).cast<std::string>());
+    return buildChain(dhRecipe(t[2], t[6], t[5], t[3]));
   });
 }
 

@@ -158,6 +158,49 @@ py::tuple checkedState(const py::handle& state, std::size_t size) {
   return t;
 }
 
+std::string stateFactory(const py::tuple& state, std::initializer_list<const char*> factories) {
+  const py::handle factory = state[1];
+  const std::string name = py::isinstance<py::str>(factory) ? factory.cast<std::string>() : "";
+  std::string expected;
+  std::size_t k = 0;
+  for (const char* f : factories) {
+    if (name == f) return name;
+    expected += (k == 0 ? "'" : k + 1 == factories.size() ? " or '" : ", '") + std::string(f) + "'";
+    ++k;
+  }
+  throw py::value_error("factory: expected " + expected + ", got "
+                        + py::repr(factory).cast<std::string>());
+}
+
+py::array_t<double> stateMatrix(const Eigen::MatrixXd& M) {
+  py::array_t<double> out = emptyArray({py::ssize_t(M.rows()), py::ssize_t(M.cols())});
+  Eigen::Map<RowMatrixX<double>>(out.mutable_data(), M.rows(), M.cols()) = M;
+  return out;
+}
+
+py::array_t<double> statePose(const Matrix4<double>& T) {
+  py::array_t<double> out = emptyArray({py::ssize_t(4), py::ssize_t(4)});
+  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(out.mutable_data()) = T;
+  return out;
+}
+
+py::object statePoses(const std::vector<Matrix4<double>>& poses, bool required) {
+  if (poses.empty() && !required) return py::none();
+  py::array_t<double> out = emptyArray({py::ssize_t(poses.size()), py::ssize_t(4), py::ssize_t(4)});
+  for (std::size_t r = 0; r < poses.size(); ++r) {
+    Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(out.mutable_data() + 16 * r) =
+        poses[r];
+  }
+  return std::move(out);
+}
+
+py::object stateKinds(const std::vector<JointType>& kinds) {
+  if (kinds.empty()) return py::none();
+  py::list names;
+  for (JointType k : kinds) names.append(jointTypeName(k));
+  return py::tuple(names);
+}
+
 double stateNumber(const py::tuple& state, std::size_t i, const char* name) {
   const py::handle x = state[i];
   if (PyBool_Check(x.ptr()) || !(PyFloat_Check(x.ptr()) || PyLong_Check(x.ptr()))) {

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Object lifecycle of the bound classes: instances made by __new__ alone, re-initialisation,
-// pickling with every protocol, and the checks of a pickled state.
+// pickling with every protocol, and the writing and checks of a pickled state (the Chain's and
+// the Tree's recipes, chain_state.cpp and tree_state.cpp, share them).
 #pragma once
 
+#include <initializer_list>
 #include <string>
 #include <utility>
 #include <vector>
@@ -40,6 +42,17 @@ auto rebuildFromState(const char* cls, Rebuild&& rebuild) -> decltype(rebuild())
     throw fail(e.what());
   }
 }
+
+/// The factory's name, state item 1: one of `factories` (ValueError listing them otherwise).
+std::string stateFactory(const py::tuple& state, std::initializer_list<const char*> factories);
+
+/// State items of a recipe: a matrix (rows, cols), a pose (4, 4), and a stack of poses
+/// (k, 4, 4), or None when `poses` is empty and not `required`; joint kinds as a tuple of
+/// names, or None when empty (inferred).
+py::array_t<double> stateMatrix(const Eigen::MatrixXd& M);
+py::array_t<double> statePose(const Matrix4<double>& T);
+py::object statePoses(const std::vector<Matrix4<double>>& poses, bool required);
+py::object stateKinds(const std::vector<JointType>& kinds);
 
 /// state item `i` as a Python float or int (not bool); ValueError naming `name` otherwise.
 double stateNumber(const py::tuple& state, std::size_t i, const char* name);

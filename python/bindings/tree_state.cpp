@@ -67,18 +67,6 @@ std::vector<std::tuple<std::string, int, Matrix4<double>>> parseFrames(const py:
   return out;
 }
 
-py::array_t<double> matrixOut(const Eigen::MatrixXd& M) {
-  py::array_t<double> out = emptyArray({py::ssize_t(M.rows()), py::ssize_t(M.cols())});
-  Eigen::Map<RowMatrixX<double>>(out.mutable_data(), M.rows(), M.cols()) = M;
-  return out;
-}
-
-py::array_t<double> poseOut(const Matrix4<double>& T) {
-  py::array_t<double> out = emptyArray({py::ssize_t(4), py::ssize_t(4)});
-  Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(out.mutable_data()) = T;
-  return out;
-}
-
 }  // namespace
 
 std::shared_ptr<const TreePathEntry> PyTree::path(int frame, int body) const {
@@ -153,34 +141,18 @@ PyTree buildTree(TreeRecipe r) {
 
 py::tuple treeState(const PyTree& tree) {
   const TreeRecipe& r = tree.recipe();
-  py::list kinds, frames;
-  for (JointType k : r.kinds) kinds.append(jointTypeName(k));
+  py::list frames;
   for (const auto& [name, body, placement] : r.frames)
-    frames.append(py::make_tuple(name, body, poseOut(placement)));
-  py::object poses = py::none();
-  if (!r.poses.empty() || !r.spatial) {
-    py::array_t<double> stack =
-        emptyArray({py::ssize_t(r.poses.size()), py::ssize_t(4), py::ssize_t(4)});
-    for (std::size_t k = 0; k < r.poses.size(); ++k)
-      Eigen::Map<Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(stack.mutable_data() + 16 * k) =
-          r.poses[k];
-    poses = stack;
-  }
+    frames.append(py::make_tuple(name, body, statePose(placement)));
   return py::make_tuple(1, r.spatial ? "spatial" : "body", py::tuple(py::cast(r.parents)),
-                        matrixOut(r.screws), poses,
-                        r.kinds.empty() ? py::object(py::none()) : py::object(py::tuple(kinds)),
+                        stateMatrix(r.screws), statePoses(r.poses, !r.spatial), stateKinds(r.kinds),
                         py::tuple(py::cast(tree.tree().jointNames())), py::tuple(frames));
 }
 
 PyTree treeFromState(const py::handle& state) {
   return rebuildFromState("Tree", [&] {
     const py::tuple t = checkedState(state, 8);
-    const py::handle factory = t[1];
-    const std::string name = py::isinstance<py::str>(factory) ? factory.cast<std::string>() : "";
-    if (name != "spatial" && name != "body") {
-      throw py::value_error("factory: expected 'spatial' or 'body', got "
-                            + py::repr(factory).cast<std::string>());
-    }
+    const std::string name = stateFactory(t, {"spatial", "body"});
     return buildTree(treeRecipe(name == "spatial", t[2], t[3], t[4], t[5], t[6], t[7]));
   });
 }
