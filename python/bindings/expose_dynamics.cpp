@@ -150,17 +150,15 @@ computeGeneralizedGravity).)doc");
       "inverse_dynamics",
       [](const py::object& model_arg, const hints::ArrayLike& q_obj, const hints::ArrayLike& qd_obj,
          const hints::ArrayLike& qdd_obj, const hints::Int& threads_arg) {
-        const PyDynamicModel& dm = modelArgument(model_arg);
-        const int num_threads = parseThreads(threads_arg);
-        const int n = dm.model.dof();
-        const Configurations q = asConfigurations(q_obj, n);
-        const Configurations qd = alike(qd_obj, q, n, "qd", "q");
-        const Configurations qdd = alike(qdd_obj, q, n, "qdd", "q");
+        const StateArguments a =
+            stateArguments(model_arg, threads_arg, q_obj, qd_obj, qdd_obj, "qdd");
+        const int n = a.n;
         return perConfiguration(
-            dm, q, {n}, num_threads, "inverse_dynamics",
-            {q.array, qd.array, qdd.array}, [&](DynamicsData & d, py::ssize_t b) -> const auto& {
-              computeInverseDynamics(dm.model, d, VecMap(q.row(b), n), VecMap(qd.row(b), n),
-                                     VecMap(qdd.row(b), n));
+            a.dm, a.q, {n}, a.num_threads, "inverse_dynamics",
+            {a.q.array, a.qd.array, a.third.array},
+            [&](DynamicsData & d, py::ssize_t b) -> const auto& {
+              computeInverseDynamics(a.dm.model, d, VecMap(a.q.row(b), n), VecMap(a.qd.row(b), n),
+                                     VecMap(a.third.row(b), n));
               return d.tau;
             });
       },
@@ -183,17 +181,15 @@ Pinocchio's rnea).)doc");
       "forward_dynamics",
       [](const py::object& model_arg, const hints::ArrayLike& q_obj, const hints::ArrayLike& qd_obj,
          const hints::ArrayLike& tau_obj, const hints::Int& threads_arg) {
-        const PyDynamicModel& dm = modelArgument(model_arg);
-        const int num_threads = parseThreads(threads_arg);
-        const int n = dm.model.dof();
-        const Configurations q = asConfigurations(q_obj, n);
-        const Configurations qd = alike(qd_obj, q, n, "qd", "q");
-        const Configurations tau = alike(tau_obj, q, n, "tau", "q");
+        const StateArguments a =
+            stateArguments(model_arg, threads_arg, q_obj, qd_obj, tau_obj, "tau");
+        const int n = a.n;
         return perConfiguration(
-            dm, q, {n}, num_threads, "forward_dynamics",
-            {q.array, qd.array, tau.array}, [&](DynamicsData & d, py::ssize_t b) -> const auto& {
-              computeForwardDynamics(dm.model, d, VecMap(q.row(b), n), VecMap(qd.row(b), n),
-                                     VecMap(tau.row(b), n));
+            a.dm, a.q, {n}, a.num_threads, "forward_dynamics",
+            {a.q.array, a.qd.array, a.third.array},
+            [&](DynamicsData & d, py::ssize_t b) -> const auto& {
+              computeForwardDynamics(a.dm.model, d, VecMap(a.q.row(b), n), VecMap(a.qd.row(b), n),
+                                     VecMap(a.third.row(b), n));
               return d.qdd;
             });
       },

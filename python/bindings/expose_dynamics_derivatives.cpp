@@ -102,27 +102,27 @@ i < g_1 <= ... <= g_u <= r; MATH.md §4). d_a M_ij = 0 unless min(a) > min(i, j)
       "inverse_dynamics_derivatives",
       [](const py::object& model_arg, const hints::ArrayLike& q_obj, const hints::ArrayLike& qd_obj,
          const hints::ArrayLike& qdd_obj, const hints::Int& threads_arg) {
-        const PyDynamicModel& dm = modelArgument(model_arg);
-        const int num_threads = parseThreads(threads_arg);
-        const int n = dm.model.dof();
-        const Configurations q = asConfigurations(q_obj, n);
-        const Configurations qd = alike(qd_obj, q, n, "qd", "q");
-        const Configurations qdd = alike(qdd_obj, q, n, "qdd", "q");
-        py::array_t<double> dq = emptyArray(withBatch(q.batch, {n, n}));
-        py::array_t<double> dv = emptyArray(withBatch(q.batch, {n, n}));
+        const StateArguments a =
+            stateArguments(model_arg, threads_arg, q_obj, qd_obj, qdd_obj, "qdd");
+        const int n = a.n;
+        py::array_t<double> dq = emptyArray(withBatch(a.q.batch, {n, n}));
+        py::array_t<double> dv = emptyArray(withBatch(a.q.batch, {n, n}));
         double* oq = dq.mutable_data();
         double* ov = dv.mutable_data();
-        runBatch(dm, dm.key(0, 0), q.count(), num_threads, (long double)n * n,
+        runBatch(a.dm, a.dm.key(0, 0), a.q.count(), a.num_threads, (long double)n * n,
                  [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
                    for (py::ssize_t b = b0; b < b1; ++b) {
-                     computeInverseDynamicsDerivatives(dm.model, d, VecMap(q.row(b), n),
-                                                       VecMap(qd.row(b), n), VecMap(qdd.row(b), n));
+                     computeInverseDynamicsDerivatives(a.dm.model, d, VecMap(a.q.row(b), n),
+                                                       VecMap(a.qd.row(b), n),
+                                                       VecMap(a.third.row(b), n));
                      RowMap(oq + b * n * n, n, n) = d.dtau_dq;
                      RowMap(ov + b * n * n, n, n) = d.dtau_dv;
                    }
                  });
-        requireFiniteResult(dq, "inverse_dynamics_derivatives", {q.array, qd.array, qdd.array});
-        requireFiniteResult(dv, "inverse_dynamics_derivatives", {q.array, qd.array, qdd.array});
+        for (const auto* r : {&dq, &dv}) {
+          requireFiniteResult(*r, "inverse_dynamics_derivatives",
+                              {a.q.array, a.qd.array, a.third.array});
+        }
         return py::make_tuple(dq, dv);
       },
       py::arg("model"), py::arg("q"), py::arg("qd"), py::arg("qdd"), py::arg("num_threads") = 1,

@@ -10,32 +10,31 @@ void exposeForwardDynamicsDerivatives(py::module_& m) {
       "forward_dynamics_derivatives",
       [](const py::object& model_arg, const hints::ArrayLike& q_obj, const hints::ArrayLike& qd_obj,
          const hints::ArrayLike& tau_obj, const hints::Int& threads_arg) {
-        const PyDynamicModel& dm = modelArgument(model_arg);
-        const int num_threads = parseThreads(threads_arg);
-        const int n = dm.model.dof();
-        const Configurations q = asConfigurations(q_obj, n);
-        const Configurations qd = alike(qd_obj, q, n, "qd", "q");
-        const Configurations tau = alike(tau_obj, q, n, "tau", "q");
-        const std::vector<py::ssize_t> shape = withBatch(q.batch, {n, n});
+        const StateArguments a =
+            stateArguments(model_arg, threads_arg, q_obj, qd_obj, tau_obj, "tau");
+        const int n = a.n;
+        const std::vector<py::ssize_t> shape = withBatch(a.q.batch, {n, n});
         py::array_t<double> dq = emptyArray(shape), dv = emptyArray(shape),
                             dtau = emptyArray(shape);
         double* oq = dq.mutable_data();
         double* ov = dv.mutable_data();
         double* ot = dtau.mutable_data();
         // One configuration computes the 3 n^2 entries (and an n x 3n solve).
-        runBatch(dm, dm.key(0, 0), q.count(), num_threads, 3.0L * n * n,
+        runBatch(a.dm, a.dm.key(0, 0), a.q.count(), a.num_threads, 3.0L * n * n,
                  [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
                    for (py::ssize_t b = b0; b < b1; ++b) {
-                     computeForwardDynamicsDerivatives(dm.model, d, VecMap(q.row(b), n),
-                                                       VecMap(qd.row(b), n), VecMap(tau.row(b), n));
+                     computeForwardDynamicsDerivatives(a.dm.model, d, VecMap(a.q.row(b), n),
+                                                       VecMap(a.qd.row(b), n),
+                                                       VecMap(a.third.row(b), n));
                      const auto& out = d.forward_derivatives;
                      RowMap(oq + b * n * n, n, n) = out.leftCols(n);
                      RowMap(ov + b * n * n, n, n) = out.middleCols(n, n);
                      RowMap(ot + b * n * n, n, n) = out.rightCols(n);
                    }
                  });
-        for (const auto& a : {dq, dv, dtau}) {
-          requireFiniteResult(a, "forward_dynamics_derivatives", {q.array, qd.array, tau.array});
+        for (const auto& r : {dq, dv, dtau}) {
+          requireFiniteResult(r, "forward_dynamics_derivatives",
+                              {a.q.array, a.qd.array, a.third.array});
         }
         return py::make_tuple(dq, dv, dtau);
       },

@@ -74,6 +74,32 @@ inline Configurations alike(const py::handle& obj,
   return c;
 }
 
+/// The arguments of the dynamics functions of a state: the model, num_threads, then q with q'
+/// and a third joint vector (q'' or tau), both of q's shape. A named struct, not a tuple, so
+/// that the bodies' lambdas can capture it.
+struct StateArguments {
+  const PyDynamicModel& dm;
+  int num_threads;
+  int n;
+  Configurations q, qd, third;
+};
+
+/// Checks the arguments in that order (the first bad one raises, naming itself).
+inline StateArguments stateArguments(const py::handle& model,
+                                     const py::handle& threads,
+                                     const py::handle& q,
+                                     const py::handle& qd,
+                                     const py::handle& third,
+                                     const char* third_name) {
+  const PyDynamicModel& dm = modelArgument(model);
+  const int num_threads = parseThreads(threads);
+  const int n = dm.model.dof();
+  Configurations qs = asConfigurations(q, n);
+  Configurations qds = alike(qd, qs, n, "qd", "q");
+  Configurations thirds = alike(third, qs, n, third_name, "q");
+  return {dm, num_threads, n, std::move(qs), std::move(qds), std::move(thirds)};
+}
+
 /// `tail` with the batch axis in front for a batch (batch >= 0).
 inline std::vector<py::ssize_t> withBatch(py::ssize_t batch, std::vector<py::ssize_t> tail) {
   if (batch >= 0) tail.insert(tail.begin(), batch);
