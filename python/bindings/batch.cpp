@@ -31,6 +31,11 @@ std::unique_ptr<DynamicsData> makeWorkspace(const Chain& chain, const DynamicsKe
   return std::make_unique<DynamicsData>(chain, key.time_order, key.derivative_order, memoryLimit());
 }
 
+std::unique_ptr<DynamicsSecondOrderData> makeWorkspace(const Chain&,
+                                                       const DynamicsSecondOrderKey& key) {
+  return std::make_unique<DynamicsSecondOrderData>(*key.tree, memoryLimit());
+}
+
 std::size_t workspaceBytes(const Data& w) {
   return Data::estimateBytes(w.active_joints, w.max_order, w.frame);
 }
@@ -48,6 +53,12 @@ std::size_t workspaceBytes(const DynamicsData& w) {
   for (const auto& m : w.mass_derivatives) bytes += std::size_t(m.size()) * sizeof(double);
   for (const auto& m : w.weighted) bytes += std::size_t(m.size()) * sizeof(double);
   return bytes;
+}
+
+std::size_t workspaceBytes(const DynamicsSecondOrderData& w) {
+  const std::size_t n = std::size_t(w.second.dof());
+  // the four (n n, n) results, 8 (6, n) and 2 (6, n n) blocks
+  return workspaceBytes(w.first) + (4 * n * n * n + 8 * 6 * n + 2 * 6 * n * n) * sizeof(double);
 }
 
 std::size_t workspaceBytes(const FkData& w) {

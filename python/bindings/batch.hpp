@@ -31,6 +31,7 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -80,6 +81,20 @@ struct DynamicsKey {
   using Workspace = DynamicsData;
 };
 
+/// The workspaces of the second-order inverse-dynamics derivatives, leased together: the
+/// DynamicsData of the Newton-Euler pass and the second-order one (about 5 n^3 doubles).
+struct DynamicsSecondOrderData {
+  DynamicsData first;
+  InverseDynamicsSecondDerivativesData second;
+  DynamicsSecondOrderData(const Tree& tree, std::size_t memory_limit)
+      : first(tree, 0, 0, memory_limit), second(tree) {}
+};
+/// A DynamicsSecondOrderData for a model's tree (a pool serves one model: one tree).
+struct DynamicsSecondOrderKey {
+  const Tree* tree;
+  using Workspace = DynamicsSecondOrderData;
+};
+
 inline bool operator<(const KinematicsKey& a, const KinematicsKey& b) {
   return std::tie(a.frame, a.order, a.body) < std::tie(b.frame, b.order, b.body);
 }
@@ -91,6 +106,9 @@ inline bool operator<(const PoseDerivativeKey& a, const PoseDerivativeKey& b) {
 }
 inline bool operator<(const DynamicsKey& a, const DynamicsKey& b) {
   return std::tie(a.time_order, a.derivative_order) < std::tie(b.time_order, b.derivative_order);
+}
+inline bool operator<(const DynamicsSecondOrderKey& a, const DynamicsSecondOrderKey& b) {
+  return std::less<const Tree*>()(a.tree, b.tree);
 }
 
 /// The key type of workspace W.
@@ -112,6 +130,10 @@ template <>
 struct WorkspaceKeyOf<DynamicsData> {
   using type = DynamicsKey;
 };
+template <>
+struct WorkspaceKeyOf<DynamicsSecondOrderData> {
+  using type = DynamicsSecondOrderKey;
+};
 template <typename W>
 using WorkspaceKey = typename WorkspaceKeyOf<W>::type;
 
@@ -120,12 +142,15 @@ std::unique_ptr<Data> makeWorkspace(const Chain& chain, const KinematicsKey& key
 std::unique_ptr<TimeData> makeWorkspace(const Chain& chain, const TimeKey& key);
 std::unique_ptr<FkData> makeWorkspace(const Chain& chain, const PoseDerivativeKey& key);
 std::unique_ptr<DynamicsData> makeWorkspace(const Chain& chain, const DynamicsKey& key);
+std::unique_ptr<DynamicsSecondOrderData> makeWorkspace(const Chain& chain,
+                                                       const DynamicsSecondOrderKey& key);
 
 /// Bytes a pooled workspace holds, for the pools' budget.
 std::size_t workspaceBytes(const Data& w);
 std::size_t workspaceBytes(const TimeData& w);
 std::size_t workspaceBytes(const FkData& w);
 std::size_t workspaceBytes(const DynamicsData& w);
+std::size_t workspaceBytes(const DynamicsSecondOrderData& w);
 
 /// Idle workspaces of one chain (or model), of every kind, by key. A call leases one per
 /// participant (acquire) and the lease gives it back when it ends.
@@ -203,7 +228,11 @@ class WorkspacePool {
   }
 
   mutable std::mutex mutex_;
-  mutable std::tuple<FreeList<Data>, FreeList<TimeData>, FreeList<FkData>, FreeList<DynamicsData>>
+  mutable std::tuple<FreeList<Data>,
+                     FreeList<TimeData>,
+                     FreeList<FkData>,
+                     FreeList<DynamicsData>,
+                     FreeList<DynamicsSecondOrderData>>
       free_;
 };
 

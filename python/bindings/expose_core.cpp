@@ -77,6 +77,10 @@ or w = 0 and unit v (prismatic: translation v t). Returns (4, 4).)doc");
       [](const py::object& bytes) { memoryLimit() = parseByteCount(bytes, "bytes"); },
       py::arg("bytes"),
       R"doc(Sets the byte limit checked before allocating workspaces and dense tensors.)doc");
+  m.def(
+      "_pooled_bytes", [] { return pooledBytes().load(); },
+      R"doc(Private: bytes held by the idle pooled workspaces of all chains and models (kept within
+get_memory_limit()); for tests of the workspace pools.)doc");
 }
 
 }  // namespace screwjet::python

@@ -1,52 +1,24 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // inverse_dynamics_second_derivatives: the second-order partial derivatives of the inverse
 // dynamics and dM/dq (algorithm/dynamics_second_derivatives.hpp).
-#include <map>
-#include <memory>
-#include <mutex>
 #include <string>
 
 #include "py_dynamic_model.hpp"
 
 namespace screwjet::python {
 
-namespace {
-
-// The second-order workspaces of one call, one for each participant (found by the
-// DynamicsData the participant leased from the model's pool): built once per participant.
-class SecondOrderWorkspaces {
- public:
-  explicit SecondOrderWorkspaces(const DynamicModel& model) : model_(model) {}
-  InverseDynamicsSecondDerivativesData& of(const DynamicsData& d) {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    std::unique_ptr<InverseDynamicsSecondDerivativesData>& w = workspaces_[&d];
-    if (!w) w = std::make_unique<InverseDynamicsSecondDerivativesData>(model_);
-    return *w;
-  }
-
- private:
-  const DynamicModel& model_;
-  std::mutex mutex_;
-  std::map<const DynamicsData*, std::unique_ptr<InverseDynamicsSecondDerivativesData>> workspaces_;
-};
-
-}  // namespace
-
 void exposeDynamicsSecondDerivatives(py::module_& m) {
   m.def(
       "inverse_dynamics_second_derivatives",
       [](const py::object& model_arg, const hints::ArrayLike& q_obj, const hints::ArrayLike& qd_obj,
          const hints::ArrayLike& qdd_obj, const hints::Int& threads_arg) {
-        const PyDynamicModel& dm = modelArgument(model_arg);
-        const int num_threads = parseThreads(threads_arg);
-        const int n = dm.model.dof();
-        const Configurations q = asConfigurations(q_obj, n);
-        const Configurations qd = alike(qd_obj, q, n, "qd", "q");
-        const Configurations qdd = alike(qdd_obj, q, n, "qdd", "q");
+        const StateArguments a =
+            stateArguments(model_arg, threads_arg, q_obj, qd_obj, qdd_obj, "qdd");
+        const int n = a.n;
         // four n^3 results per configuration, and a workspace of about as much per thread
         const long double cube = (long double)n * n * n * 8;
-        const long double bytes = 4 * cube * (long double)std::max<py::ssize_t>(q.count(), 1)
-                                  + 5 * cube * batchThreads(q.count(), num_threads);
+        const long double bytes = 4 * cube * (long double)std::max<py::ssize_t>(a.q.count(), 1)
+                                  + 5 * cube * batchThreads(a.q.count(), a.num_threads);
         if (bytes > (long double)memoryLimit()) {
           throw py::value_error(
               "inverse_dynamics_second_derivatives: the results need "
@@ -54,31 +26,32 @@ void exposeDynamicsSecondDerivatives(py::module_& m) {
               + std::to_string(memoryLimit()) + " bytes; split the batch or raise "
               + "screwjet.set_memory_limit");
         }
-        const std::vector<py::ssize_t> shape = withBatch(q.batch, {n, n, n});
+        const std::vector<py::ssize_t> shape = withBatch(a.q.batch, {n, n, n});
         py::array_t<double> dq2 = emptyArray(shape);
         py::array_t<double> dv2 = emptyArray(shape);
         py::array_t<double> dqdv = emptyArray(shape);
         py::array_t<double> dmdq = emptyArray(shape);
         double* const out[4] = {dq2.mutable_data(), dv2.mutable_data(), dqdv.mutable_data(),
                                 dmdq.mutable_data()};
-        SecondOrderWorkspaces workspaces(dm.model);
         const py::ssize_t block = py::ssize_t(n) * n * n;
-        runBatch(dm, dm.key(0, 0), q.count(), num_threads, (long double)block,
-                 [&](DynamicsData& d, py::ssize_t b0, py::ssize_t b1) {
-                   InverseDynamicsSecondDerivativesData& d2 = workspaces.of(d);
+        // The workspaces come from the model's pool, as the other dynamics calls' do.
+        runBatch(a.dm, DynamicsSecondOrderKey{&a.dm.model.tree()}, a.q.count(), a.num_threads,
+                 (long double)block,
+                 [&](DynamicsSecondOrderData& w, py::ssize_t b0, py::ssize_t b1) {
+                   const InverseDynamicsSecondDerivativesData& d2 = w.second;
                    for (py::ssize_t b = b0; b < b1; ++b) {
-                     computeInverseDynamicsSecondDerivatives(dm.model, d, d2, VecMap(q.row(b), n),
-                                                             VecMap(qd.row(b), n),
-                                                             VecMap(qdd.row(b), n));
+                     computeInverseDynamicsSecondDerivatives(
+                         a.dm.model, w.first, w.second, VecMap(a.q.row(b), n),
+                         VecMap(a.qd.row(b), n), VecMap(a.third.row(b), n));
                      RowMap(out[0] + b * block, n * n, n) = d2.d2tau_dq2;
                      RowMap(out[1] + b * block, n * n, n) = d2.d2tau_dqd2;
                      RowMap(out[2] + b * block, n * n, n) = d2.d2tau_dq_dqd;
                      RowMap(out[3] + b * block, n * n, n) = d2.dM_dq;
                    }
                  });
-        for (const auto* a : {&dq2, &dv2, &dqdv, &dmdq}) {
-          requireFiniteResult(*a, "inverse_dynamics_second_derivatives",
-                              {q.array, qd.array, qdd.array});
+        for (const auto* r : {&dq2, &dv2, &dqdv, &dmdq}) {
+          requireFiniteResult(*r, "inverse_dynamics_second_derivatives",
+                              {a.q.array, a.qd.array, a.third.array});
         }
         return py::make_tuple(dq2, dv2, dqdv, dmdq);
       },

@@ -1262,6 +1262,11 @@ def _keyword_front_targets() -> dict:
     """
     {name: the pybind11 function behind the keyword front of that name} (for benchmarks).
     """
+def _pooled_bytes() -> int:
+    """
+    Private: bytes held by the idle pooled workspaces of all chains and models (kept within
+    get_memory_limit()); for tests of the workspace pools.
+    """
 def _quadric_cone(forms: typing.Any, tol: typing.Any) -> tuple[list, int, str]:
     """
     Private: the common zero set of quadratic forms a^T A_l a on R^m as a union of

@@ -202,6 +202,37 @@ def test_refuses_results_over_the_memory_limit():
         sj.set_memory_limit(old)
 
 
+def test_workspaces_are_pooled_with_the_model():
+    """The second-order workspace (four (n n, n) tensors, 4 n^3 doubles) goes back to the model's
+    pool after a call, as the other dynamics calls' DynamicsData do, and repeated calls reuse it:
+    the idle pooled bytes grow by it once and then stay put. A reused workspace gives the
+    numbers a new model's gives."""
+    n = 12
+    model = random_chain_model(n, 5)
+    tensors = 4 * n**3 * 8
+    before = sj._core._pooled_bytes()
+    q, qd, qdd = state(n, 21)
+    first = sj.inverse_dynamics_second_derivatives(model, qd, q, qdd)
+    held = sj._core._pooled_bytes() - before
+    assert held >= tensors
+    for _ in range(3):
+        again = sj.inverse_dynamics_second_derivatives(model, q, qd, qdd)
+        assert sj._core._pooled_bytes() - before == held
+    fresh = sj.inverse_dynamics_second_derivatives(random_chain_model(n, 5), q, qd, qdd)
+    for a, b in zip(again, fresh):
+        np.testing.assert_array_equal(a, b)
+    assert not np.array_equal(first[0], again[0])
+    del model
+    # Two threads lease two workspaces; a tree's structural zeros survive reuse.
+    tree, _ = random_tree_model(9, 6)
+    batch = np.random.default_rng(22).uniform(-1.2, 1.2, size=(3, 5, 9))
+    sj.inverse_dynamics_second_derivatives(tree, *batch[:, ::-1], num_threads=2)
+    got = sj.inverse_dynamics_second_derivatives(tree, *batch, num_threads=2)
+    fresh = sj.inverse_dynamics_second_derivatives(random_tree_model(9, 6)[0], *batch)
+    for a, b in zip(got, fresh):
+        np.testing.assert_array_equal(a, b)
+
+
 def pinocchio_panda():
     pin = pytest.importorskip("pinocchio")
     case = get_case("panda")
