@@ -183,7 +183,8 @@ class WorkspacePool {
     std::size_t bytes_;  // workspaceBytes(*w_), computed once when it was built
   };
 
-  /// A workspace for `key`, idle in the pool or newly built for `chain`.
+  /// A workspace for `key`, idle in the pool or newly built for `chain` (call with the GIL
+  /// held; a build can raise KeyboardInterrupt).
   template <typename Key, typename W = typename Key::Workspace>
   Lease<W> acquire(const Chain& chain, const Key& key) const {
     {
@@ -196,7 +197,10 @@ class WorkspacePool {
         return Lease<W>(*this, key, std::move(idle.w), idle.bytes);
       }
     }
-    std::unique_ptr<W> w = makeWorkspace(chain, key);
+    // A new workspace may be hundreds of MB, cleared in pieces that poll the CancelScope: built
+    // without the GIL and interruptible, so that Ctrl-C stops it (KeyboardInterrupt).
+    std::unique_ptr<W> w;
+    runInterruptible([&] { w = makeWorkspace(chain, key); });
     const std::size_t bytes = workspaceBytes(*w);
     return Lease<W>(*this, key, std::move(w), bytes);
   }

@@ -5,7 +5,8 @@ would last seconds, sends itself a real SIGINT after 0.3 s (from a timer thread,
 terminal would; ``_thread.interrupt_main`` does not wake C code), and reports when the
 KeyboardInterrupt arrived, how much CPU the process used in the 0.5 s after it (a worker
 still computing would use it all), and whether the same kind of call made right afterwards,
-on the same threads, equals one made before the interrupt.
+on the same threads, equals one made before the interrupt. The interrupt may land in the
+computation or, for "workspace", while the call's new workspace (gigabytes) is being cleared.
 """
 
 from __future__ import annotations
@@ -53,6 +54,17 @@ CHILD = textwrap.dedent(
             return dh_chain(joints)
         def call(x, num_threads):
             return sj.motion_space(x, np.zeros(x.dof), 2).basis
+    elif kind == "workspace":  # one call whose new Data workspace takes seconds to clear
+        sj.set_memory_limit(6 << 30)  # the workspace and the (untouched) output array
+        def make(target):  # the chain and order whose workspace is about `target` bytes
+            for order in range(3, 12):
+                for n in range(8, 200):
+                    entries = sum(sj.entry_count(n, u) for u in range(1, order + 1))
+                    if entries * 48 >= target:
+                        return dh_chain(n), order
+        def call(x, num_threads):
+            chain, order = x
+            return sj.screw_derivatives(chain, np.zeros(chain.dof), order).values
     elif kind == "quadric_cone":  # one call: the least-squares search of local_mobility
         def make(m):
             forms = rng.standard_normal((3, m, m))
@@ -71,7 +83,11 @@ CHILD = textwrap.dedent(
         x = make(max(16, min(int(3.0 * threads / per), int((2 << 30) / out_bytes))))
         small = make(4 * threads + 3)
     else:  # several seconds (0.1-0.3 s for `small`)
-        x, small = {"motion_space": (make(450), make(120)), "quadric_cone": (make(38), make(8))}[kind]
+        x, small = {
+            "motion_space": (make(450), make(120)),
+            "quadric_cone": (make(38), make(8)),
+            "workspace": (make(2.5e9), make(2e7)),
+        }[kind]
     expected = call(small, 1)
 
     fired = []
@@ -135,6 +151,7 @@ def test_ctrl_c_stops_a_long_batch(kind, path):
     _interrupted(kind, path)
 
 
-@pytest.mark.parametrize("kind", ["motion_space", "quadric_cone"])
+@pytest.mark.parametrize("kind", ["motion_space", "quadric_cone", "workspace"])
 def test_ctrl_c_stops_a_long_single_call(kind):
+    # workspace: a batch call's new workspace is built under the call's cancel scope
     _interrupted(kind, "single")

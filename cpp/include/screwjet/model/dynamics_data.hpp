@@ -97,7 +97,8 @@ struct DynamicsDataTpl {
   /// \param[in] derivative_order_  highest order of d^v M / dq^v, 0..kMaxOrder (0: none)
   /// \param[in] memory_limit       refuse (std::invalid_argument) a per-body derivative
   ///                               workspace larger than this
-  /// \note allocates; the only place the dynamics does.
+  /// \note allocates; the only place the dynamics does. Polls the thread's CancelScope while
+  /// it clears the mass-derivative blocks.
   explicit DynamicsDataTpl(const TreeTpl<Scalar>& tree,
                            int max_order_ = 0,
                            int derivative_order_ = 0,
@@ -148,11 +149,13 @@ struct DynamicsDataTpl {
       }
       weighted.resize(std::size_t(v) + 1);
       for (int u = 0; u <= v; ++u) {
-        weighted[std::size_t(u)].setZero(6, u == 0 ? n : internal::entryCount(n, u, Frame::Body));
+        internal::setZeroPolled(weighted[std::size_t(u)], 6,
+                                u == 0 ? n : internal::entryCount(n, u, Frame::Body));
       }
       mass_derivatives.resize(std::size_t(v) + 1);
       for (int u = 1; u <= v; ++u) {
-        mass_derivatives[std::size_t(u)].setZero(n * n, internal::multisetCount(n, u));
+        internal::setZeroPolled(mass_derivatives[std::size_t(u)], n * n,
+                                internal::multisetCount(n, u));
       }
       path_q.setZero(n);
       binomials = internal::BinomialTable(n + v, v);

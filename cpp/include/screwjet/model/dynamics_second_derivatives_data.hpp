@@ -4,6 +4,7 @@
 #pragma once
 
 #include "screwjet/core/types.hpp"
+#include "screwjet/model/data.hpp"
 #include "screwjet/model/dynamic_model.hpp"
 #include "screwjet/model/tree.hpp"
 
@@ -41,10 +42,12 @@ struct InverseDynamicsSecondDerivativesDataTpl {
   Matrix6X<Scalar> e_rate;   ///< Ic_i [S_i, S'_l]
   Matrix6X<Scalar> e_screw;  ///< Ic_i [S_i, S_l]
 
-  /// \note allocates; the only place the second-order derivatives do.
+  /// \note allocates; the only place the second-order derivatives do. Polls the thread's
+  /// CancelScope while it clears the n^3 tensors (megabytes to gigabytes).
   explicit InverseDynamicsSecondDerivativesDataTpl(const TreeTpl<Scalar>& tree) : dof_(tree.dof()) {
     const int n = dof_;
-    for (RowMatrix* t : {&d2tau_dq2, &d2tau_dqd2, &d2tau_dq_dqd, &dM_dq}) t->setZero(n * n, n);
+    for (RowMatrix* t : {&d2tau_dq2, &d2tau_dqd2, &d2tau_dq_dqd, &dM_dq})
+      internal::setZeroPolled(*t, n * n, n);
     for (Matrix6X<Scalar>* m : {&u, &psi, &gamma, &a, &b, &c, &momentum_rate, &inertia_rate})
       m->setZero(6, n);
     e_rate.setZero(6, n * n);

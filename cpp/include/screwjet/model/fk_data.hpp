@@ -28,7 +28,8 @@ struct FkDataTpl {
   int max_order;
   std::vector<PoseBlocks<Scalar>> blocks;
 
-  /// \note allocates; refuses (std::invalid_argument) a workspace over memory_limit.
+  /// \note allocates; refuses (std::invalid_argument) a workspace over memory_limit. Polls the
+  /// thread's CancelScope while it clears the blocks.
   FkDataTpl(const ChainTpl<Scalar>& chain,
             int max_order_,
             int body = -1,
@@ -46,7 +47,7 @@ struct FkDataTpl {
     kinematics.binomials = internal::BinomialTable(na + max_order + 1, max_order + 1);
     blocks.resize(std::size_t(max_order) + 1);
     for (int v = 1; v <= max_order; ++v)
-      blocks[std::size_t(v)].setZero(12, internal::multisetCount(na, v));
+      internal::setZeroPolled(blocks[std::size_t(v)], 12, internal::multisetCount(na, v));
   }
 };
 
