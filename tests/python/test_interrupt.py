@@ -55,7 +55,7 @@ CHILD = textwrap.dedent(
         def call(x, num_threads):
             return sj.motion_space(x, np.zeros(x.dof), 2).basis
     elif kind == "workspace":  # one call whose new Data workspace takes seconds to clear
-        sj.set_memory_limit(6 << 30)  # the workspace and the (untouched) output array
+        sj.set_memory_limit(16 << 30)  # address space: the workspace and the output array
         def make(target):  # the chain and order whose workspace is about `target` bytes
             for order in range(3, 12):
                 for n in range(8, 200):
@@ -82,12 +82,17 @@ CHILD = textwrap.dedent(
         per = (time.perf_counter() - start) / len(probe)
         x = make(max(16, min(int(3.0 * threads / per), int((2 << 30) / out_bytes))))
         small = make(4 * threads + 3)
+    elif kind == "workspace":  # building the new workspace alone takes ~2.5 s (at most 6 GB)
+        probe, small = make(2e8), make(2e7)
+        took = []
+        for _ in range(2):  # the first call builds the workspace, the second reuses it
+            start = time.perf_counter()
+            call(probe, 1)
+            took.append(time.perf_counter() - start)
+        per = max(took[0] - took[1], 1e-3) / 2e8  # build time per byte (measured 2-4 ns)
+        x = make(min(6e9, 2.5 / per))
     else:  # several seconds (0.1-0.3 s for `small`)
-        x, small = {
-            "motion_space": (make(450), make(120)),
-            "quadric_cone": (make(38), make(8)),
-            "workspace": (make(2.5e9), make(2e7)),
-        }[kind]
+        x, small = {"motion_space": (make(450), make(120)), "quadric_cone": (make(38), make(8))}[kind]
     expected = call(small, 1)
 
     fired = []
