@@ -20,6 +20,9 @@ namespace internal {
 template <typename S>
 DenseMatrix<S> expandRows(const DenseMatrix<S>& M, const std::vector<int>& free, int n) {
   DenseMatrix<S> out = DenseMatrix<S>::Zero(n, M.cols());
+  // A basis of no columns (a rigid mechanism) has no storage: a row of it would offset a null
+  // pointer, which UBSan (clang) rightly reports.
+  if (M.cols() == 0) return out;
   for (std::size_t k = 0; k < free.size(); ++k) out.row(free[k]) = M.row(Eigen::Index(k));
   return out;
 }
