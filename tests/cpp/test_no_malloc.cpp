@@ -266,3 +266,45 @@ TEST(NoMalloc, MechanismClosureKernelsDoNotAllocate) {
 }
 
 }  // namespace
+
+namespace {
+
+using namespace screwjet_test;
+
+// The closure derivatives to order 3 on a pre-built ClosureDerivativesData (the six-bar's two
+// loops, the crank as input, the outer link as output body) at changing closed
+// configurations: constraint Jacobian, closure check, the SVD of the passive block and every
+// order's solve allocate nothing.
+TEST(NoMalloc, ClosureDerivativesDoNotAllocate) {
+  const screwjet::Mechanism mech = sixBarMechanism();
+  std::vector<bool> crank_held(7, false);
+  crank_held[0] = true;
+  Eigen::VectorXd guess = Eigen::VectorXd::Zero(7);
+  guess(0) = 0.2;
+  const Eigen::VectorXd q1 = screwjet::closeMechanism(mech, guess, crank_held);
+  guess(0) = -0.3;
+  const Eigen::VectorXd q2 = screwjet::closeMechanism(mech, guess, crank_held);
+  const Eigen::Matrix<double, 3, 1> crank(0.7, -0.4, 1.3);  // q0', q0'', q0'''
+  const std::vector<int> inputs{0};
+  const int output = 5;
+  screwjet::ClosureDerivativesData data(mech, inputs, 3, output);
+  {
+    NoAllocationScope scope;
+    for (int t = 0; t < 6; ++t)
+      screwjet::computeClosureDerivatives(mech, data, t % 2 ? q1 : q2, crank);
+    scope.release();
+    EXPECT_NO_ALLOCATION();
+  }
+  // The work was real: the allocating form agrees, the passive joints move, and the order-1
+  // rates satisfy J q' = 0.
+  const auto fresh = screwjet::computeClosureDerivatives(mech, q1, inputs, crank, output);
+  EXPECT_MATRIX_NEAR(data.joints, fresh.joints, 0.0);
+  EXPECT_MATRIX_NEAR(data.output_twists, fresh.output_twists, 0.0);
+  EXPECT_GT(data.joints.row(0).tail(6).norm(), 0.1);
+  EXPECT_GT(data.output_twists.norm(), 0.1);
+  screwjet::MechanismData closure(mech);
+  screwjet::computeConstraintJacobian(mech, closure, q1);
+  EXPECT_LT((closure.jacobian * data.joints.row(0).transpose()).norm(), 1e-12);
+}
+
+}  // namespace

@@ -44,6 +44,7 @@
 #include "screwjet/core/se3_log.hpp"
 #include "screwjet/core/types.hpp"
 #include "screwjet/model/chain.hpp"
+#include "screwjet/model/closure_derivatives_data.hpp"
 #include "screwjet/model/data.hpp"
 #include "screwjet/model/dh.hpp"
 #include "screwjet/model/dynamic_model.hpp"

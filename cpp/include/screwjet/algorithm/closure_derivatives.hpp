@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "screwjet/algorithm/mechanism_tools.hpp"
 #include "screwjet/algorithm/time_derivatives.hpp"
 #include "screwjet/core/errors.hpp"
+#include "screwjet/model/closure_derivatives_data.hpp"
 #include "screwjet/model/mechanism.hpp"
 #include "screwjet/model/time_data.hpp"
 
@@ -101,17 +103,6 @@ struct ClosureSystem {
     }
     return rhs;
   }
-
-  // The output's twist derivatives V, V', ..., V^(K-1) (K x 6) from all joints' derivatives.
-  DenseMatrix<S> outputTwists(const DenseMatrix<S>& out, RowMatrixX<S>& qs) {
-    DenseMatrix<S> twists = DenseMatrix<S>::Zero(out.rows(), 6);
-    if (!path_chain) return twists;
-    for (Eigen::Index m = 1; m <= out.rows(); ++m) {
-      twists.row(m - 1) =
-          twistDerivative(*path_chain, *path_time, path_q, path, out, m, true, qs).transpose();
-    }
-    return twists;
-  }
 };
 
 template <typename S>
@@ -149,19 +140,180 @@ struct ClosureDerivativesTpl {
 
 using ClosureDerivatives = ClosureDerivativesTpl<double>;
 
+namespace internal {
+
+// The twist derivative d^(m-1) V / dt^(m-1) of a chain whose joints are `joints`, with qs's
+// row 0 (q) already set: rows 1..m of qs get q', ..., q^(m) from the rows of `derivs`
+// (row r is q^(r+1)), q^(m) taken as zero unless include_last (zero gives F_m).
+// No heap allocation: qs has at least m + 1 rows and the time workspace order >= m - 1.
+template <typename S>
+Vector6<S> twistDerivativeInPlace(const ChainTpl<S>& chain,
+                                  TimeDataTpl<S>& time,
+                                  RowMatrixX<S>& qs,
+                                  const std::vector<int>& joints,
+                                  const DenseMatrix<S>& derivs,
+                                  Eigen::Index m,
+                                  bool include_last) {
+  const Eigen::Index rows = include_last ? m : m - 1;
+  for (Eigen::Index r = 0; r < m; ++r) {
+    for (Eigen::Index k = 0; k < qs.cols(); ++k)
+      qs(r + 1, k) = r < rows ? derivs(r, joints[std::size_t(k)]) : S(0);
+  }
+  computeTwistDerivatives(chain, time, qs.topRows(m + 1));
+  return time.twists.col(m - 1);
+}
+
+}  // namespace internal
+
 /// \brief All joints' derivatives q', ..., q^(K) along the input motion (MATH.md §9), and
-/// the output body's twist derivatives.
+/// the output body's twist derivatives, on a preallocated workspace: data.joints (K x n) and
+/// data.output_twists (K x 6), for the inputs, output and K that data was built with.
+/// One pivoted QR of the passive block J_P, J_P P = Q R, solves every order:
+/// q_P^(m) = P R^-1 Q^T (-F_m - J_in q_in^(m)); its rank (singular values above tol * s_max)
+/// is certified by the eigenvalues of J_P^T J_P, or taken from its singular values near a
+/// singularity.
 /// \param[in] q        n joint values closing every loop (within closure_tol).
-/// \param[in] inputs   the input joints (distinct, 0..n-1).
-/// \param[in] input_derivatives  K x inputs.size(): row m - 1 holds the inputs' q^(m).
-/// \param[in] output   the output body (-1: none).
-/// \param[in] tol      relative rank tolerance of the passive block J_P (singular values above
-///                     tol * s_max) and of the consistency of the input motion.
+/// \param[in] input_derivatives  K x data.inputs.size(): row m - 1 holds the inputs' q^(m).
+/// \param[in] tol      relative rank tolerance of J_P (singular values above tol * s_max) and
+///                     of the consistency of the input motion.
 /// \throws std::invalid_argument for wrong sizes or values, q not closing a loop, a forward
 ///         (type II) singularity (rank J_P < number of passive joints: the inputs do not
 ///         determine the motion), and input derivatives that no motion of the mechanism has
 ///         (the stacked conditions are not solvable: the inputs are not independent here).
-/// \note allocates (one time workspace per loop); O(K^2 n) per loop plus one SVD of J_P.
+/// \note no heap allocation (except the message of an exception); O(K^2 n) per loop plus one
+///       QR and one symmetric eigenvalue problem of J_P's size (an SVD near a singularity).
+template <typename S, typename D1, typename D2>
+void computeClosureDerivatives(const MechanismTpl<S>& mech,
+                               ClosureDerivativesDataTpl<S>& data,
+                               const Eigen::MatrixBase<D1>& q,
+                               const Eigen::MatrixBase<D2>& input_derivatives,
+                               S tol = S(1e-8),
+                               S closure_tol = S(1e-9)) {
+  internal::checkClosureArguments(mech, q.size(), q.allFinite(), tol, closure_tol);
+  if (data.joints.cols() != mech.dof() || data.mechanism.loopCount() != mech.loopCount()) {
+    internal::fail("data: expected a ClosureDerivativesData built for this mechanism (", mech.dof(),
+                   " joints, ", mech.loopCount(), " loops), got one for ", data.joints.cols(),
+                   " joints, ", data.mechanism.loopCount(), " loops");
+  }
+  internal::checkDerivativeRows<S>(input_derivatives, Eigen::Index(data.inputs.size()),
+                                   "input_derivatives", "one per input");
+  const Eigen::Index K = input_derivatives.rows();
+  if (K != data.order) {
+    internal::fail("input_derivatives: expected ", data.order,
+                   " rows (the order the ClosureDerivativesData was built for), got ", K);
+  }
+  computeConstraintJacobian(mech, data.mechanism, q);
+  internal::checkMechanismClosed(mech, data.mechanism, closure_tol);
+  const auto& J = data.mechanism.jacobian;
+  S scale = S(1);  // max(1, the largest constraint column norm)
+  for (Eigen::Index j = 0; j < J.cols(); ++j) scale = std::max(scale, J.col(j).norm());
+  const std::vector<int>& passive = data.passive;
+  auto& JP = data.passive_jacobian;
+  for (std::size_t k = 0; k < passive.size(); ++k) JP.col(Eigen::Index(k)) = J.col(passive[k]);
+  // rank J_P by the SVD's rule (singular values above tol * s_max). The eigenvalues s_i^2 of
+  // J_P^T J_P certify full column rank when the smallest is clear of the threshold by their
+  // rounding bound; otherwise (near or at a singularity) the singular values decide.
+  const Eigen::Index np = Eigen::Index(passive.size());
+  int rank = 0;
+  if (JP.size() > 0) {
+    if (!JP.allFinite())
+      internal::fail(
+          "svd: expected a finite matrix, got inf/NaN entries (an intermediate value "
+          "overflowed)");
+    data.gram.noalias() = JP.transpose() * JP;
+    data.gram_eigen.compute(data.gram, Eigen::EigenvaluesOnly);
+    bool certified = false;
+    if (data.gram_eigen.info() == Eigen::Success) {
+      const auto& lambda = data.gram_eigen.eigenvalues();  // ascending
+      const S largest = std::max(lambda(np - 1), S(0));
+      const S rounding = S(JP.rows() + 10) * S(np) * std::numeric_limits<S>::epsilon() * largest;
+      certified = lambda(0) - rounding > tol * tol * (largest + rounding);
+    }
+    if (certified) {
+      rank = int(np);
+    } else {
+      data.svd.compute(JP);
+      if (data.svd.info() != Eigen::Success)
+        internal::fail("svd: did not converge (expected a finite, well-scaled matrix)");
+      const auto& s = data.svd.singularValues();
+      if (s(0) > S(0)) {
+        while (rank < s.size() && s(rank) > tol * s(0)) ++rank;
+      }
+    }
+  }
+  if (rank < int(passive.size())) {
+    internal::fail(
+        "forward (type II) singularity: the inputs do not determine the motion here "
+        "(rank of the passive joints' constraint columns ",
+        rank, " < ", passive.size(), " passive joints)");
+  }
+  if (np > 0) data.qr.compute(JP);
+  data.joints.setZero();
+  for (int l = 0; l < mech.loopCount(); ++l)
+    data.loop_qs[std::size_t(l)].row(0) = data.mechanism.loop_q[std::size_t(l)].transpose();
+  for (Eigen::Index m = 1; m <= K; ++m) {
+    for (int l = 0; l < mech.loopCount(); ++l) {
+      const auto& loop = mech.loops()[std::size_t(l)];
+      data.rhs.template segment<6>(6 * l) = -internal::twistDerivativeInPlace(
+          loop.loop.chain(), data.loop_times[std::size_t(l)], data.loop_qs[std::size_t(l)],
+          loop.joints, data.joints, m, false);
+    }
+    for (std::size_t k = 0; k < data.inputs.size(); ++k) {
+      const S value = input_derivatives(m - 1, Eigen::Index(k));
+      data.joints(m - 1, data.inputs[k]) = value;
+      data.rhs -= J.col(data.inputs[k]) * value;
+    }
+    S miss = data.rhs.norm();
+    if (np > 0) {
+      // J_P of full column rank: x = P R^-1 Q^T rhs, its unique least-squares solution.
+      // Q^T rhs reflector by reflector (HouseholderSequence's apply allocates per reflector).
+      data.projected = data.rhs;
+      const Eigen::Index rows = data.projected.size();
+      for (Eigen::Index k = 0; k < np; ++k) {
+        data.projected.tail(rows - k).applyHouseholderOnTheLeft(
+            data.qr.matrixQR().col(k).tail(rows - k - 1), data.qr.hCoeffs()(k),
+            data.householder_work.data());
+      }
+      auto head = data.projected.head(np);
+      data.qr.matrixQR().topLeftCorner(np, np).template triangularView<Eigen::Upper>().solveInPlace(
+          head);
+      for (Eigen::Index k = 0; k < np; ++k)
+        data.solution(data.qr.colsPermutation().indices()(k)) = head(k);
+      data.miss.noalias() = JP * data.solution;
+      data.miss -= data.rhs;
+      miss = data.miss.norm();
+    }
+    if (!(miss <= tol * std::max(data.rhs.norm(), std::pow(scale, S(m))))) {
+      internal::fail(
+          "input_derivatives: no motion of the mechanism has these input derivatives "
+          "(order ",
+          m, " closure residual ", internal::shortNumber(miss),
+          "): the inputs are not independent at q");
+    }
+    for (std::size_t k = 0; k < passive.size(); ++k)
+      data.joints(m - 1, passive[k]) = data.solution(Eigen::Index(k));
+  }
+  data.output_twists.setZero();
+  if (data.path_chain) {
+    for (std::size_t k = 0; k < data.path.size(); ++k)
+      data.path_qs(0, Eigen::Index(k)) = q(data.path[k]);
+    for (Eigen::Index m = 1; m <= K; ++m) {
+      data.output_twists.row(m - 1) =
+          internal::twistDerivativeInPlace(*data.path_chain, *data.path_time, data.path_qs,
+                                           data.path, data.joints, m, true)
+              .transpose();
+    }
+  }
+}
+
+/// \brief All joints' derivatives q', ..., q^(K) along the input motion (MATH.md §9), and
+/// the output body's twist derivatives: computeClosureDerivatives on a workspace built here.
+/// \param[in] q        n joint values closing every loop (within closure_tol).
+/// \param[in] inputs   the input joints (distinct, 0..n-1).
+/// \param[in] input_derivatives  K x inputs.size(): row m - 1 holds the inputs' q^(m).
+/// \param[in] output   the output body (-1: none).
+/// \throws std::invalid_argument as the workspace form, and for bad inputs or output.
+/// \note allocates (the workspace); see the workspace form for the cost.
 template <typename S, typename D1, typename D2>
 ClosureDerivativesTpl<S> computeClosureDerivatives(const MechanismTpl<S>& mech,
                                                    const Eigen::MatrixBase<D1>& q_in,
@@ -170,57 +322,14 @@ ClosureDerivativesTpl<S> computeClosureDerivatives(const MechanismTpl<S>& mech,
                                                    int output = -1,
                                                    S tol = S(1e-8),
                                                    S closure_tol = S(1e-9)) {
-  using Vec = Eigen::Matrix<S, Eigen::Dynamic, 1>;
-  const int n = mech.dof();
   internal::checkClosureArguments(mech, q_in.size(), q_in.allFinite(), tol, closure_tol);
-  std::vector<int> role(std::size_t(n), -1);  // input number, or -1 for a passive joint
-  for (std::size_t k = 0; k < inputs.size(); ++k) {
-    const int j = inputs[k];
-    if (j < 0 || j >= n)
-      internal::fail("inputs[", k, "]: expected a joint in 0..", n - 1, ", got ", j);
-    if (role[std::size_t(j)] >= 0) internal::fail("inputs[", k, "]: joint ", j, " is named twice");
-    role[std::size_t(j)] = int(k);
-  }
   internal::checkDerivativeRows<S>(input_derivatives, Eigen::Index(inputs.size()),
                                    "input_derivatives", "one per input");
-  const Eigen::Index K = input_derivatives.rows();
-  std::vector<int> passive;
-  for (int j = 0; j < n; ++j) {
-    if (role[std::size_t(j)] < 0) passive.push_back(j);
-  }
-  internal::ClosureSystem<S> sys(mech, Vec(q_in), int(K - 1), output, closure_tol);
-  internal::DenseMatrix<S> JP(sys.J.rows(), Eigen::Index(passive.size()));
-  for (std::size_t k = 0; k < passive.size(); ++k) JP.col(Eigen::Index(k)) = sys.J.col(passive[k]);
-  const internal::SvdSplit<S> split = internal::svdSplit<S>(JP, tol);
-  if (split.rank < int(passive.size())) {
-    internal::fail(
-        "forward (type II) singularity: the inputs do not determine the motion here "
-        "(rank of the passive joints' constraint columns ",
-        split.rank, " < ", passive.size(), " passive joints)");
-  }
-  const internal::DenseMatrix<S> JP_pinv = internal::pseudoInverse<S>(JP, tol);
+  ClosureDerivativesDataTpl<S> data(mech, inputs, int(input_derivatives.rows()), output);
+  computeClosureDerivatives(mech, data, q_in, input_derivatives, tol, closure_tol);
   ClosureDerivativesTpl<S> out;
-  out.joints = internal::DenseMatrix<S>::Zero(K, n);
-  RowMatrixX<S> qs;
-  for (Eigen::Index m = 1; m <= K; ++m) {
-    Vec rhs = sys.minusF(mech, out.joints, m, qs);
-    for (std::size_t k = 0; k < inputs.size(); ++k) {
-      out.joints(m - 1, inputs[k]) = input_derivatives(m - 1, Eigen::Index(k));
-      rhs -= sys.J.col(inputs[k]) * input_derivatives(m - 1, Eigen::Index(k));
-    }
-    const Vec x = JP_pinv * rhs;
-    const S miss = (JP * x - rhs).norm();
-    if (!(miss <= tol * std::max(rhs.norm(), std::pow(sys.scale, S(m))))) {
-      internal::fail(
-          "input_derivatives: no motion of the mechanism has these input derivatives "
-          "(order ",
-          m, " closure residual ", internal::shortNumber(miss),
-          "): the inputs are not independent at q");
-    }
-    for (std::size_t k = 0; k < passive.size(); ++k)
-      out.joints(m - 1, passive[k]) = x(Eigen::Index(k));
-  }
-  out.output_twists = sys.outputTwists(out.joints, qs);
+  out.joints = std::move(data.joints);
+  out.output_twists = std::move(data.output_twists);
   return out;
 }
 
@@ -260,7 +369,7 @@ ClosureDerivativesTpl<S> computeClosureDerivativesFromOutput(
         "not determine the joints here (rank ",
         split.rank, " < ", n, " joints)");
   }
-  const internal::DenseMatrix<S> A_pinv = internal::pseudoInverse<S>(A, tol);
+  const internal::DenseMatrix<S> A_pinv = internal::pseudoInverseOf<S>(split);  // one SVD
   ClosureDerivativesTpl<S> out;
   out.joints = internal::DenseMatrix<S>::Zero(K, n);
   RowMatrixX<S> qs;
