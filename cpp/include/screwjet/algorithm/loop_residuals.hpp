@@ -54,7 +54,7 @@ class LoopContext {
     rank_ = parts.rank;
     U_ = parts.complement;
     K_ = parts.kernel;
-    Jpinv_ = pseudoInverse<S>(J_, tol);
+    Jpinv_ = pseudoInverseOf<S>(parts);  // the same SVD: one factorisation of J
     c_ = S(1);
     for (const Matrix6X<S>& screws : screws_) {
       for (Eigen::Index i = 0; i < screws.cols(); ++i) c_ = std::max(c_, screws.col(i).norm());

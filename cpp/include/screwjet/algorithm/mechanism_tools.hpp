@@ -123,6 +123,19 @@ DenseMatrix<S> pseudoInverse(const DenseMatrix<S>& M, S tol) {
   return out;
 }
 
+/// The pseudo-inverse V_r S_r^-1 U_r^T from a split's factors (its rank r counts the singular
+/// values above tol * s_max): pseudoInverse(M, tol) without a second SVD of M.
+template <typename S>
+DenseMatrix<S> pseudoInverseOf(const SvdSplit<S>& split) {
+  const Eigen::Index r = split.rank;
+  DenseMatrix<S> out = DenseMatrix<S>::Zero(split.v.rows(), split.u.rows());
+  if (r == 0) return out;
+  out.noalias() = split.v.leftCols(r)
+                  * (split.singular_values.head(r).cwiseInverse().asDiagonal()
+                     * split.u.leftCols(r).transpose());
+  return out;
+}
+
 /// Orthonormal basis of the column span of E (n x m, full column rank): the thin Q of a QR.
 template <typename S>
 DenseMatrix<S> orthonormalize(const DenseMatrix<S>& E) {
