@@ -9,6 +9,8 @@
 #                            condition), alternating rounds; see its file comment.
 #   bench_dynamics_second_derivatives  the second-order inverse-dynamics derivatives against
 #                            Pinocchio's C++ ComputeRNEASecondOrderDerivatives (same condition)
+#   bench_mechanism          closure derivatives and local mobility of the Stewart-Gough
+#                            platform against the differentiated numerical closure
 find_package(benchmark CONFIG REQUIRED)
 
 function(screwjet_add_benchmark target)
@@ -19,6 +21,7 @@ function(screwjet_add_benchmark target)
 endfunction()
 
 screwjet_add_benchmark(bench_screw_derivatives bench_screw_derivatives.cpp)
+screwjet_add_benchmark(bench_mechanism bench_mechanism.cpp)
 
 # ----------------------------------------------------------------- optional Pinocchio baseline
 set(SCREWJET_PINOCCHIO_PREFIX "" CACHE PATH "Prefix holding include/pinocchio (optional)")
