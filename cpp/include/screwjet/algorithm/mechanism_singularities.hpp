@@ -95,11 +95,14 @@ MechanismSingularitiesTpl<S> classifySingularities(const MechanismTpl<S>& mech,
     Eigen::Index r = 0;
     while (r < svd.singularValues().size() && svd.singularValues()(r) > tol * size) ++r;
     const Dense still = svd.matrixV().rightCols(K.cols() - r);  // d x m
-    Dense moved(Eigen::Index(inputs.size()), still.cols());
-    for (std::size_t k = 0; k < inputs.size(); ++k) {
-      moved.row(Eigen::Index(k)) = K.row(inputs[k]) * still;
+    // No still motion, no inverse singularity (and no rows to take of an empty matrix).
+    if (still.cols() > 0) {
+      Dense moved(Eigen::Index(inputs.size()), still.cols());
+      for (std::size_t k = 0; k < inputs.size(); ++k) {
+        moved.row(Eigen::Index(k)) = K.row(inputs[k]) * still;
+      }
+      out.inverse = moved.cwiseAbs().maxCoeff() > tol;
     }
-    out.inverse = still.cols() > 0 && moved.cwiseAbs().maxCoeff() > tol;
   }
   out.forward = out.passive_rank < out.passive_count;
   out.configuration_space = out.mobility.kind != MobilityKind::Regular;
