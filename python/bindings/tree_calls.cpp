@@ -131,7 +131,7 @@ py::array_t<double> scatterJointAxes(const py::array_t<double>& path,
   runInterruptible([&] {
     std::fill(dst, dst + out.size(), 0.0);
     for (py::ssize_t l = 0; l < lead; ++l) {
-      internal::pollCancel();
+      CancelScope::poll();
       for (py::ssize_t e = 0; e < inner_path; ++e) {
         // The path multi-index of e (last axis fastest), renamed axis by axis.
         py::ssize_t rest = e, offset = 0, stride = 1;

@@ -66,3 +66,15 @@ def test_model_headers_include_nothing_from_algorithm():
         if target.startswith(("screwjet/algorithm/", "../algorithm/", "algorithm/"))
     ]
     assert offenders == []
+
+
+def test_bindings_call_only_the_public_cpp_api():
+    # Issue #15: a binding goes binding -> public C++ function -> kernel, never into the
+    # library's internal:: namespace (the bindings' own helpers live in screwjet::python).
+    offenders = [
+        f"{path.name}:{number}"
+        for path in sorted((ROOT / "python/bindings").glob("*.[ch]pp"))
+        for number, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
+        if "internal::" in line.split("//")[0]
+    ]
+    assert offenders == []
