@@ -234,17 +234,22 @@ screwjet::Mechanism sixBarMechanism() {
   return screwjet::Mechanism({{0, 1}, {1, 2}, {2, 3}, {3, 0}, {2, 4}, {4, 5}, {5, 0}}, screws);
 }
 
-// The closure kernels with a pre-built MechanismData: residual, constraint Jacobian and the
-// closure check, repeated at changing closed configurations, allocate nothing.
-TEST(NoMalloc, MechanismClosureKernelsDoNotAllocate) {
-  const screwjet::Mechanism mech = sixBarMechanism();
+// Two closed configurations of the six-bar, its crank held at 0.2 and at -0.3.
+std::pair<Eigen::VectorXd, Eigen::VectorXd> closedSixBarPair(const screwjet::Mechanism& mech) {
   std::vector<bool> crank_held(7, false);
   crank_held[0] = true;
   Eigen::VectorXd guess = Eigen::VectorXd::Zero(7);
   guess(0) = 0.2;
-  const Eigen::VectorXd q1 = screwjet::closeMechanism(mech, guess, crank_held);
+  Eigen::VectorXd q1 = screwjet::closeMechanism(mech, guess, crank_held);
   guess(0) = -0.3;
-  const Eigen::VectorXd q2 = screwjet::closeMechanism(mech, guess, crank_held);
+  return {q1, screwjet::closeMechanism(mech, guess, crank_held)};
+}
+
+// The closure kernels with a pre-built MechanismData: residual, constraint Jacobian and the
+// closure check, repeated at changing closed configurations, allocate nothing.
+TEST(NoMalloc, MechanismClosureKernelsDoNotAllocate) {
+  const screwjet::Mechanism mech = sixBarMechanism();
+  const auto [q1, q2] = closedSixBarPair(mech);
   screwjet::MechanismData data(mech), fresh(mech);
   {
     NoAllocationScope scope;
@@ -265,25 +270,13 @@ TEST(NoMalloc, MechanismClosureKernelsDoNotAllocate) {
   EXPECT_EQ(Eigen::JacobiSVD<Eigen::MatrixXd>(data.jacobian).setThreshold(1e-9).rank(), 6);
 }
 
-}  // namespace
-
-namespace {
-
-using namespace screwjet_test;
-
 // The closure derivatives to order 3 on a pre-built ClosureDerivativesData (the six-bar's two
 // loops, the crank as input, the outer link as output body) at changing closed
 // configurations: constraint Jacobian, closure check, the SVD of the passive block and every
 // order's solve allocate nothing.
 TEST(NoMalloc, ClosureDerivativesDoNotAllocate) {
   const screwjet::Mechanism mech = sixBarMechanism();
-  std::vector<bool> crank_held(7, false);
-  crank_held[0] = true;
-  Eigen::VectorXd guess = Eigen::VectorXd::Zero(7);
-  guess(0) = 0.2;
-  const Eigen::VectorXd q1 = screwjet::closeMechanism(mech, guess, crank_held);
-  guess(0) = -0.3;
-  const Eigen::VectorXd q2 = screwjet::closeMechanism(mech, guess, crank_held);
+  const auto [q1, q2] = closedSixBarPair(mech);
   const Eigen::Matrix<double, 3, 1> crank(0.7, -0.4, 1.3);  // q0', q0'', q0'''
   const std::vector<int> inputs{0};
   const int output = 5;
